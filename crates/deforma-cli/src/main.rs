@@ -1,0 +1,113 @@
+//! `deforma`: run, inspect, study, benchmark and export the deforma simulations.
+
+mod output;
+mod run;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use deforma::scene::{Scene, KEYS};
+
+/// Mass–spring nets and ocean waves, fast.
+#[derive(Parser, Debug)]
+#[command(name = "deforma", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// List the built-in scenes.
+    Scenes,
+    /// Print a scene's full TOML (a built-in name or a file), with any --set applied.
+    Show {
+        /// Built-in scene name or path to a TOML file.
+        scene: String,
+        /// Override a key: --set net.layout=shear (VALUE is TOML; a bare word is a string).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+    },
+    /// List every scene key with its unit and default.
+    Keys,
+    /// Run a scene and print what happened.
+    Run(run::RunArgs),
+}
+
+/// An error and the exit status it gives.
+pub enum Failure {
+    /// Bad input: a scene, a key, a value, a file (exit 2).
+    Input(String),
+    /// The simulation failed, or an output could not be written (exit 1).
+    Runtime(String),
+}
+
+impl From<deforma::SceneError> for Failure {
+    fn from(e: deforma::SceneError) -> Self {
+        Failure::Input(e.to_string())
+    }
+}
+
+impl From<deforma::SimError> for Failure {
+    fn from(e: deforma::SimError) -> Self {
+        Failure::Runtime(e.to_string())
+    }
+}
+
+/// Loads a scene: a built-in name, or a path to a TOML file; then applies the overrides.
+pub fn load_scene(spec: &str, set: &[String]) -> Result<Scene, Failure> {
+    let path = PathBuf::from(spec);
+    let looks_like_path = spec.ends_with(".toml") || spec.contains('/') || path.is_file();
+    let scene = if looks_like_path {
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| Failure::Input(format!("cannot read scene file {spec}: {e}")))?;
+        let mut s = Scene::from_toml_with(&text, set).map_err(|e| Failure::Input(format!("{spec}: {e}")))?;
+        if !text.contains("name") {
+            s.name = path
+                .file_stem()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or(s.name);
+        }
+        s
+    } else {
+        Scene::from_toml_with(Scene::builtin_text(spec)?, set)?
+    };
+    Ok(scene)
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Scenes => {
+            for name in Scene::builtin_names() {
+                let s = Scene::builtin(name).expect("built-in scenes are valid");
+                let what = match s.kind() {
+                    deforma::scene::SceneKind::Goal => "goal net",
+                    deforma::scene::SceneKind::Sea => "sea",
+                };
+                println!("{name:<18} {what}");
+            }
+            Ok(())
+        }
+        Command::Show { scene, set } => load_scene(&scene, &set).map(|s| print!("{}", s.to_toml_string())),
+        Command::Keys => {
+            for (k, d) in KEYS {
+                println!("{k:<30} {d}");
+            }
+            Ok(())
+        }
+        Command::Run(args) => run::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Input(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Runtime(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(1)
+        }
+    }
+}

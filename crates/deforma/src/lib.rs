@@ -1,0 +1,37 @@
+//! # deforma
+//!
+//! Mass–spring nets and ocean waves, fast: the simulation library behind the `deforma` command
+//! line and viewer. It never draws, prints or reads files.
+//!
+//! - Part 1, the goal net: [`net::Net`] (a grid of particles, seven spring layouts, tearing),
+//!   [`contact::Contact`] (the ball's contact springs) and [`goal::GoalSim`], which steps both.
+//! - Part 2, the waves: [`waves`] (directional, radial and Gerstner waves on a height map, sea
+//!   presets, the floating beach ball).
+//! - Scenes: [`scene::Scene`] reads, overrides and validates the TOML that describes a run.
+//!
+//! ```
+//! use deforma::scene::Scene;
+//! use deforma::goal::GoalSim;
+//!
+//! let scene = Scene::builtin("goal").unwrap();
+//! let mut sim = GoalSim::new(&scene).unwrap();
+//! let summary = sim.run(500).unwrap();
+//! assert_eq!(summary.net.particles, 400);
+//! ```
+#![warn(missing_docs)]
+
+pub mod body;
+pub mod contact;
+pub mod error;
+pub mod goal;
+pub mod integrate;
+pub mod net;
+pub mod scene;
+pub mod waves;
+
+pub use error::{SceneError, SimError};
+pub use goal::GoalSim;
+pub use scene::Scene;
+
+/// Three arrays, one per axis (x, y, z): the layout of all particle data.
+pub type Vec3s = [Vec<f64>; 3];
