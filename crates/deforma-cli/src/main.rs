@@ -2,6 +2,7 @@
 
 mod output;
 mod run;
+mod view;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -33,6 +34,10 @@ enum Command {
     Keys,
     /// Run a scene and print what happened.
     Run(run::RunArgs),
+    /// Open the interactive viewer on a scene (needs the deforma-viewer binary).
+    View(view::ViewArgs),
+    /// Serve the web viewer (built by scripts/build-web.sh) on 127.0.0.1.
+    Serve(view::ServeArgs),
 }
 
 /// An error and the exit status it gives.
@@ -98,6 +103,8 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Run(args) => run::run(&args),
+        Command::View(args) => view::view(&args),
+        Command::Serve(args) => view::serve(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,139 @@
+//! Turning the simulation's state into three-d objects: springs coloured by strain, pinned
+//! nodes, the ball; the camera that frames a scene.
+
+use deforma::goal::GoalSim;
+use three_d::*;
+
+/// Radius of a drawn spring, units.
+pub const SPRING_RADIUS: f32 = 1.6;
+/// Radius of a pinned-node marker, units.
+pub const PIN_RADIUS: f32 = 5.0;
+/// The ball's albedo.
+pub const BALL_COLOUR: Srgba = Srgba::new(230, 90, 30, 255);
+/// The pinned-node markers' colour.
+pub const PIN_COLOUR: Srgba = Srgba::new(40, 40, 48, 255);
+/// The background.
+pub const BACKGROUND: [f32; 3] = [0.11, 0.13, 0.17];
+
+/// Colour of a spring by its load: `load` = elastic tension over the break force (1 breaks it;
+/// negative is compression); for an unbreakable net, the strain (l − L) / L over 0.5.
+/// Compression is blue, rest pale grey-green, tension goes yellow then red.
+pub fn strain_colour(load: f64) -> Srgba {
+    let lerp = |a: [f64; 3], b: [f64; 3], t: f64| {
+        let t = t.clamp(0.0, 1.0);
+        [
+            a[0] + (b[0] - a[0]) * t,
+            a[1] + (b[1] - a[1]) * t,
+            a[2] + (b[2] - a[2]) * t,
+        ]
+    };
+    let rest = [170.0, 215.0, 190.0];
+    let c = if load < 0.0 {
+        lerp(rest, [60.0, 120.0, 255.0], -load * 2.0)
+    } else if load < 0.5 {
+        lerp(rest, [255.0, 225.0, 40.0], load * 2.0)
+    } else {
+        lerp(
+            [255.0, 225.0, 40.0],
+            [255.0, 30.0, 20.0],
+            (load - 0.5) * 2.0,
+        )
+    };
+    Srgba::new(c[0] as u8, c[1] as u8, c[2] as u8, 255)
+}
+
+/// A transformation taking the unit cylinder of three-d (x in 0..1, radius 1) onto the segment
+/// a–b with radius r.
+pub fn segment(a: Vec3, b: Vec3, r: f32) -> Mat4 {
+    let d = b - a;
+    let len = d.magnitude();
+    let x = if len > 0.0 {
+        d / len
+    } else {
+        vec3(1.0, 0.0, 0.0)
+    };
+    let helper = if x.y.abs() < 0.9 {
+        vec3(0.0, 1.0, 0.0)
+    } else {
+        vec3(1.0, 0.0, 0.0)
+    };
+    let y = x.cross(helper).normalize();
+    let z = x.cross(y);
+    Mat4::from_cols(
+        (x * len).extend(0.0),
+        (y * r).extend(0.0),
+        (z * r).extend(0.0),
+        a.extend(1.0),
+    )
+}
+
+fn p3(x: &deforma::Vec3s, p: usize) -> Vec3 {
+    vec3(x[0][p] as f32, x[1][p] as f32, x[2][p] as f32)
+}
+
+/// The instances of the live springs of a goal simulation: one cylinder each, coloured by load.
+pub fn spring_instances(g: &GoalSim) -> Instances {
+    let x = &g.state.x;
+    let (k, brk) = (g.net.stiffness, g.net.break_force);
+    let mut transformations = Vec::with_capacity(g.net.live_springs());
+    let mut colors = Vec::with_capacity(transformations.capacity());
+    g.net.for_each_spring(|a, b, fam| {
+        let (pa, pb) = (p3(x, a), p3(x, b));
+        let l = (pb - pa).magnitude() as f64;
+        let stretch = l - fam.rest_length;
+        let load = if brk.is_finite() {
+            k * stretch / brk
+        } else {
+            stretch / fam.rest_length / 0.5
+        };
+        transformations.push(segment(pa, pb, SPRING_RADIUS));
+        colors.push(strain_colour(load));
+    });
+    Instances {
+        transformations,
+        colors: Some(colors),
+        ..Default::default()
+    }
+}
+
+/// The instances of the pinned-node markers.
+pub fn pin_instances(g: &GoalSim) -> Instances {
+    let x = &g.state.x;
+    let transformations = (0..g.net.len())
+        .filter(|&p| g.net.pinned[p])
+        .map(|p| Mat4::from_translation(p3(x, p)) * Mat4::from_scale(PIN_RADIUS))
+        .collect();
+    Instances {
+        transformations,
+        ..Default::default()
+    }
+}
+
+/// The ball's transformation (the unit sphere scaled and moved).
+pub fn ball_transform(g: &GoalSim) -> Mat4 {
+    let c = g.ball_position();
+    Mat4::from_translation(vec3(c[0] as f32, c[1] as f32, c[2] as f32))
+        * Mat4::from_scale(g.ball.radius as f32)
+}
+
+/// Where the camera looks from and at for a goal net of half-extent (hx, hy): in front of the
+/// net, a little to the side and above, far enough to see it whole.
+pub fn goal_view(hx: f32, hy: f32, ball_distance: f32) -> (Vec3, Vec3) {
+    let r = hx.max(hy * 1.6).max(ball_distance * 0.6);
+    let target = vec3(0.0, 0.0, ball_distance * 0.25);
+    let pos = target + vec3(0.45 * r, 0.35 * r, 2.7 * r);
+    (pos, target)
+}
+
+/// A perspective camera for a viewport.
+pub fn camera(viewport: Viewport, pos: Vec3, target: Vec3, far: f32) -> Camera {
+    Camera::new_perspective(
+        viewport,
+        pos,
+        target,
+        vec3(0.0, 1.0, 0.0),
+        degrees(40.0),
+        far * 1e-3,
+        far,
+    )
+}

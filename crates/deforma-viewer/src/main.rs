@@ -1,0 +1,91 @@
+//! `deforma-viewer [SCENE] [--set KEY=VALUE]... [--screenshot PATH --frames N] [--size WxH]`:
+//! the interactive viewer (usually started by `deforma view`).
+
+use std::process::ExitCode;
+
+const USAGE: &str = "usage: deforma-viewer [SCENE] [--set KEY=VALUE]... [--screenshot PATH.png|PATH.ppm] [--frames N] [--size WIDTHxHEIGHT]
+
+SCENE is a built-in scene name (default goal; `deforma scenes` lists them) or a TOML file.
+--screenshot draws N frames (default 30, each 1/60 s of simulated time), writes the frame buffer
+to PATH, prints where the ball and the net are on screen as one JSON line, and exits.
+Keys: space pause, s step, r reset, g shoot again, c camera, 1-7 layouts; drag to orbit, scroll to zoom.";
+
+fn parse(args: &[String]) -> Result<deforma_viewer::Options, String> {
+    let mut scene = None;
+    let mut set = Vec::new();
+    let mut screenshot = None;
+    let mut frames = 30u32;
+    let mut size = (1280u32, 720u32);
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        let mut value = |flag: &str| {
+            it.next()
+                .cloned()
+                .ok_or_else(|| format!("{flag} needs a value\n\n{USAGE}"))
+        };
+        match a.as_str() {
+            "--set" => set.push(value("--set")?),
+            "--screenshot" => screenshot = Some(std::path::PathBuf::from(value("--screenshot")?)),
+            "--frames" => {
+                let v = value("--frames")?;
+                frames = v
+                    .parse()
+                    .ok()
+                    .filter(|&n| n >= 1)
+                    .ok_or_else(|| format!("--frames {v}: must be an integer >= 1"))?;
+            }
+            "--size" => {
+                let v = value("--size")?;
+                size = v
+                    .split_once('x')
+                    .and_then(|(w, h)| Some((w.parse().ok()?, h.parse().ok()?)))
+                    .filter(|&(w, h): &(u32, u32)| {
+                        (64..=8192).contains(&w) && (64..=8192).contains(&h)
+                    })
+                    .ok_or_else(|| {
+                        format!("--size {v}: must be WIDTHxHEIGHT, each in 64..=8192")
+                    })?;
+            }
+            s if s.starts_with("--set=") => set.push(s["--set=".len()..].to_string()),
+            s if s.starts_with('-') => return Err(format!("unknown flag {s}\n\n{USAGE}")),
+            s if scene.is_none() => scene = Some(s.to_string()),
+            s => {
+                return Err(format!(
+                    "unexpected argument {s}: one scene at most\n\n{USAGE}"
+                ))
+            }
+        }
+    }
+    let (scene, scene_label) =
+        deforma_viewer::load_scene(scene.as_deref().unwrap_or("goal"), &set)?;
+    Ok(deforma_viewer::Options {
+        scene,
+        scene_label,
+        screenshot,
+        frames,
+        size,
+        files: true,
+    })
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.iter().any(|a| a == "-h" || a == "--help") {
+        println!("{USAGE}");
+        return ExitCode::SUCCESS;
+    }
+    let opts = match parse(&args) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    match deforma_viewer::run(opts) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}

@@ -1,0 +1,261 @@
+//! The simulation the viewer drives: the library's [`GoalSim`] (and the sea), unchanged, plus
+//! the pacing (how many steps a frame takes), the live figures and the edit rules (which scene
+//! changes apply at once and which wait for a reset). No graphics here, so it is tested alone.
+
+use deforma::goal::GoalSim;
+use deforma::scene::{Scene, SceneKind};
+
+use crate::clock;
+
+/// The running simulator.
+pub enum Sim {
+    /// A goal net and its ball.
+    Goal(Box<GoalSim>),
+}
+
+/// How many samples the plots keep.
+pub const HISTORY: usize = 600;
+
+/// Live figures, updated every frame.
+#[derive(Debug, Clone, Default)]
+pub struct Figures {
+    /// Simulated time, s.
+    pub time: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Frames per second (smoothed).
+    pub fps: f64,
+    /// Wall time per simulation step, ms (smoothed over the last frame's steps).
+    pub step_ms: f64,
+    /// Steps taken during the last frame.
+    pub steps_last_frame: u32,
+    /// Simulated seconds per wall second over the last frame.
+    pub realtime: f64,
+    /// Live springs (goal).
+    pub springs_live: usize,
+    /// Broken springs (goal).
+    pub springs_broken: usize,
+    /// Contact springs (goal).
+    pub contacts: usize,
+    /// Kinetic energy: net + ball (goal), ball (sea).
+    pub kinetic: f64,
+    /// (time, kinetic energy) samples, oldest first.
+    pub kinetic_history: Vec<(f64, f64)>,
+    /// (time, contacts) samples, oldest first.
+    pub contact_history: Vec<(f64, f64)>,
+    /// The error that stopped the simulation, if any.
+    pub error: Option<String>,
+}
+
+impl Figures {
+    fn push(&mut self) {
+        for (h, v) in [
+            (&mut self.kinetic_history, self.kinetic),
+            (&mut self.contact_history, self.contacts as f64),
+        ] {
+            if h.len() == HISTORY {
+                h.remove(0);
+            }
+            h.push((self.time, v));
+        }
+    }
+}
+
+impl Sim {
+    /// Builds the simulator of a scene.
+    pub fn new(scene: &Scene) -> Result<Sim, String> {
+        match scene.kind() {
+            SceneKind::Goal => Ok(Sim::Goal(Box::new(
+                GoalSim::new(scene).map_err(|e| e.to_string())?,
+            ))),
+            SceneKind::Sea => Err("sea scenes are not drawn by this viewer yet".to_string()),
+        }
+    }
+
+    /// The time step, s.
+    pub fn dt(&self) -> f64 {
+        match self {
+            Sim::Goal(g) => g.dt,
+        }
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        match self {
+            Sim::Goal(g) => g.time,
+        }
+    }
+
+    /// One step.
+    pub fn step(&mut self) -> Result<(), String> {
+        match self {
+            Sim::Goal(g) => g.step().map(|_| ()).map_err(|e| e.to_string()),
+        }
+    }
+
+    /// Sends the ball back to its start (position and velocity of the scene), the net as it is.
+    pub fn shoot_again(&mut self, scene: &Scene) {
+        match self {
+            Sim::Goal(g) => {
+                let b = scene.ball_or_default();
+                let n = g.ball_index();
+                let start = [0.0, 0.0, b.distance];
+                for a in 0..3 {
+                    g.state.x[a][n] = start[a];
+                    g.state.v[a][n] = b.velocity[a];
+                }
+            }
+        }
+    }
+
+    /// Refreshes the figures that depend on the state (not the timing ones).
+    pub fn observe(&self, f: &mut Figures) {
+        match self {
+            Sim::Goal(g) => {
+                f.time = g.time;
+                f.steps = g.steps;
+                f.springs_live = g.net.live_springs();
+                f.springs_broken = g.broken;
+                f.contacts = g.contacts;
+                f.kinetic = g.net_kinetic_energy() + g.ball_kinetic_energy();
+            }
+        }
+        f.push();
+    }
+
+    /// Applies the changes of `edit` over `running` that need no rebuild to the live simulator.
+    /// Returns whether some change is left that only a reset applies.
+    pub fn apply_live(&mut self, running: &Scene, edit: &Scene) -> bool {
+        match self {
+            Sim::Goal(g) => {
+                let n = edit.net_or_default();
+                g.net.stiffness = n.stiffness;
+                g.net.damping = n.damping;
+                g.net.damping_mode = n.damping_mode;
+                g.net.break_force = n.break_force;
+                g.contact = deforma::contact::Contact::new(&edit.contact_or_default());
+                g.gravity = edit.gravity;
+                g.dt = edit.sim.dt;
+                g.integrator = edit.sim.integrator;
+                g.substeps = edit.sim.substeps;
+                let b = edit.ball_or_default();
+                g.ball.radius = b.radius;
+                g.ball.mass = b.goal_mass();
+                let bi = g.ball_index();
+                g.inv_mass[bi] = 1.0 / g.ball.mass;
+            }
+        }
+        needs_rebuild(running, edit)
+    }
+}
+
+/// Whether `edit` differs from `running` in a key that only a rebuild (reset) applies.
+pub fn needs_rebuild(running: &Scene, edit: &Scene) -> bool {
+    normalise(running) != normalise(edit)
+}
+
+/// The scene with every live-applicable key set to a fixed value, so that two scenes compare
+/// equal exactly when they differ only in live keys.
+fn normalise(s: &Scene) -> Scene {
+    let mut s = s.clone();
+    s.name = String::new();
+    s.gravity = [0.0; 3];
+    let sim = deforma::scene::SimConfig::default();
+    s.sim.dt = sim.dt;
+    s.sim.integrator = sim.integrator;
+    s.sim.substeps = sim.substeps;
+    s.sim.duration = sim.duration;
+    if s.kind() == SceneKind::Goal {
+        let mut n = s.net_or_default();
+        let d = deforma::scene::NetConfig::default();
+        n.stiffness = d.stiffness;
+        n.damping = d.damping;
+        n.damping_mode = d.damping_mode;
+        n.break_force = d.break_force;
+        s.net = Some(n);
+        s.contact = Some(deforma::scene::ContactConfig::default());
+        let mut b = s.ball_or_default();
+        b.radius = 1.0;
+        b.mass = None;
+        s.ball = Some(b);
+    }
+    s
+}
+
+/// Paces the simulation against the wall clock: real time times a speed factor, with a cap on
+/// the wall time spent stepping in one frame so the window stays responsive.
+#[derive(Debug, Clone)]
+pub struct Pacer {
+    /// Simulated seconds per wall second (1 = real time, 0.1 = slow motion).
+    pub speed: f64,
+    /// Most wall milliseconds spent stepping per frame.
+    pub budget_ms: f64,
+    /// Simulated time owed to the simulation, s.
+    owed: f64,
+}
+
+impl Default for Pacer {
+    fn default() -> Self {
+        Pacer {
+            speed: 1.0,
+            budget_ms: 30.0,
+            owed: 0.0,
+        }
+    }
+}
+
+impl Pacer {
+    /// A pacer with no wall-time budget (every due step is taken).
+    pub fn unlimited() -> Pacer {
+        Pacer {
+            budget_ms: f64::INFINITY,
+            ..Pacer::default()
+        }
+    }
+
+    /// Adds a frame of `elapsed_ms` wall time; returns how many steps of `dt` are due now.
+    /// A frame longer than 100 ms counts as 100 ms (a stall is not caught up).
+    pub fn due(&mut self, elapsed_ms: f64, dt: f64) -> u64 {
+        self.owed += elapsed_ms.clamp(0.0, 100.0) * 1e-3 * self.speed;
+        let n = (self.owed / dt).floor();
+        self.owed -= n * dt;
+        n as u64
+    }
+
+    /// Forgets owed time (after a pause, a reset or a budget overrun).
+    pub fn forget(&mut self) {
+        self.owed = 0.0;
+    }
+}
+
+/// Runs up to `due` steps within the pacer's budget, updating the timing figures. Returns the
+/// steps taken; stops (and records the error) at the first failing step.
+pub fn advance(sim: &mut Sim, pacer: &mut Pacer, due: u64, f: &mut Figures) -> u32 {
+    if f.error.is_some() {
+        return 0;
+    }
+    let t0 = clock::now_ms();
+    let mut taken = 0u32;
+    while (taken as u64) < due {
+        if let Err(e) = sim.step() {
+            f.error = Some(e);
+            break;
+        }
+        taken += 1;
+        if clock::now_ms() - t0 > pacer.budget_ms {
+            pacer.forget();
+            break;
+        }
+    }
+    let spent = clock::now_ms() - t0;
+    if taken > 0 {
+        let per = spent / taken as f64;
+        f.step_ms = if f.step_ms == 0.0 {
+            per
+        } else {
+            0.8 * f.step_ms + 0.2 * per
+        };
+    }
+    f.steps_last_frame = taken;
+    taken
+}
