@@ -1,0 +1,60 @@
+//! The same scene gives bit-identical results run twice, and with one thread or several.
+
+mod common;
+use common::seed_with;
+use deforma::goal::GoalSim;
+
+fn bits(sim: &GoalSim) -> Vec<u64> {
+    sim.state
+        .x
+        .iter()
+        .chain(sim.state.v.iter())
+        .flat_map(|a| a.iter().map(|v| v.to_bits()))
+        .collect()
+}
+
+fn run(overrides: &[&str], steps: u64) -> Vec<u64> {
+    let scene = seed_with(overrides);
+    let mut sim = GoalSim::new(&scene).unwrap();
+    for _ in 0..steps {
+        sim.step().unwrap();
+    }
+    bits(&sim)
+}
+
+#[test]
+fn twice_is_bit_identical() {
+    for integ in ["symplectic-euler", "explicit-euler", "rk4"] {
+        let o = [
+            &format!("sim.integrator={integ}") as &str,
+            "net.layout=structural-shear-bend",
+        ];
+        assert_eq!(run(&o, 700), run(&o, 700), "{integ}");
+    }
+}
+
+#[test]
+fn one_thread_or_many_is_bit_identical() {
+    // 120 × 120 particles: above the parallel threshold, so the parallel paths run.
+    let o = [
+        "net.nodes=[120,120]",
+        "net.spacing=[6,3]",
+        "net.layout=structural-shear-bend",
+        "ball.radius=30",
+        "ball.velocity=[0,0,-900]",
+        "ball.distance=60",
+        "contact.activation_distance=31",
+        "contact.rest_length=31",
+    ];
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let four = rayon::ThreadPoolBuilder::new()
+        .num_threads(4)
+        .build()
+        .unwrap();
+    let a = one.install(|| run(&o, 150));
+    let b = four.install(|| run(&o, 150));
+    assert!(a == b, "results differ between 1 and 4 threads");
+}
