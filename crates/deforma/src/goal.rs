@@ -8,8 +8,8 @@ use crate::body::Ball;
 use crate::contact::Contact;
 use crate::error::{SceneError, SimError};
 use crate::integrate::{self, Dynamics, Scratch, State};
-use crate::net::{Net, PARALLEL_THRESHOLD};
-use crate::scene::{Integrator, Scene, SceneKind, Substeps};
+use crate::net::{FusedScratch, Net, PARALLEL_THRESHOLD};
+use crate::scene::{ContactMode, Integrator, Scene, SceneKind, Substeps};
 use crate::Vec3s;
 
 /// A net hit by a ball. Particles `0..net.len()` of [`GoalSim::state`] are the net's, the last
@@ -51,6 +51,12 @@ pub struct GoalSim {
     /// Implicit-integrator CG iterations of the last step (0 for explicit integrators).
     pub cg_iterations: u32,
     scratch: Scratch,
+    fused: FusedScratch,
+    next: State,
+    /// Springs over the break force at the start of the (sub-)step, removed at its end.
+    pending_tear: Vec<(usize, usize)>,
+    /// Whether the last step is known to be finite (the fused step checks as it goes).
+    known_finite: bool,
 }
 
 /// What one step did.
@@ -144,6 +150,10 @@ impl GoalSim {
             start_side: 1.0,
             cg_iterations: 0,
             scratch: Scratch::new(n + 1),
+            fused: FusedScratch::default(),
+            next: State::zeros(n + 1),
+            pending_tear: Vec::new(),
+            known_finite: false,
             net,
             ball,
         })
@@ -187,8 +197,17 @@ impl GoalSim {
         Ok(info)
     }
 
-    /// Stages 1 and 2: forces and integration over `h`.
+    /// Stages 1 and 2: forces and integration over `h`. The springs over the break force at
+    /// the start of the sub-step (the positions the forces came from) are marked for stage 3.
     fn integrate(&mut self, h: f64) {
+        if self.integrator == Integrator::SymplecticEuler
+            && self.contact.mode == ContactMode::Springs
+        {
+            self.fused_symplectic(h);
+            return;
+        }
+        self.known_finite = false;
+        self.pending_tear = self.net.over_limit(&self.state.x);
         let mut d = GoalDynamics {
             net: &self.net,
             contact: &self.contact,
@@ -206,15 +225,56 @@ impl GoalSim {
         self.contacts = d.contacts;
     }
 
-    /// Stage 3: tearing.
+    /// Symplectic Euler through the net's fused sweep (each spring evaluated once, one pass
+    /// over memory); the ball is updated here from the summed contact force.
+    fn fused_symplectic(&mut self, h: f64) {
+        let n = self.net.len();
+        let ball = self.ball_position();
+        let rep = self.net.fused_symplectic_step(
+            &self.state.x,
+            &self.state.v,
+            &mut self.next.x,
+            &mut self.next.v,
+            &self.inv_mass,
+            self.gravity,
+            &self.contact,
+            ball,
+            h,
+            &mut self.fused,
+        );
+        let w = self.inv_mass[n];
+        for a in 0..3 {
+            let vn = self.state.v[a][n] + h * (rep.ball_force[a] * w + self.gravity[a]);
+            self.next.v[a][n] = vn;
+            self.next.x[a][n] = self.state.x[a][n] + h * vn;
+        }
+        std::mem::swap(&mut self.state, &mut self.next);
+        self.contacts = rep.contacts;
+        self.pending_tear = rep.over_limit;
+        self.known_finite = rep.finite
+            && self
+                .state
+                .x
+                .iter()
+                .chain(&self.state.v)
+                .all(|a| a[n].is_finite());
+    }
+
+    /// Stage 3: tearing — the springs marked in stage 1 are removed in one pass.
     fn tear(&mut self) -> usize {
-        let k = self.net.tear(&self.state.x);
+        let marks = std::mem::take(&mut self.pending_tear);
+        let k = self.net.cut_marked(&marks);
+        self.pending_tear = marks;
+        self.pending_tear.clear();
         self.broken += k;
         k
     }
 
     /// Stage 4: the state must stay finite.
     fn check(&self) -> Result<(), SimError> {
+        if self.known_finite {
+            return Ok(());
+        }
         let n = self.net.len();
         for (what, arrays) in [("position", &self.state.x), ("velocity", &self.state.v)] {
             for arr in arrays.iter() {

@@ -120,7 +120,7 @@ fn copy3(dst: &mut Vec3s, src: &Vec3s) {
 }
 
 /// Advances `s` by `dt` with an explicit integrator. `ImplicitEuler` is not handled here (it
-/// needs the Jacobians of the forces; see [`crate::implicit`]); passing it is a logic error and
+/// needs the Jacobians of the forces; see `crate::implicit`); passing it is a logic error and
 /// falls back to symplectic Euler.
 pub fn step(
     integrator: Integrator,

@@ -2,7 +2,7 @@
 //! built-in scenes (the same TOML files as `scenes/`, embedded).
 //!
 //! A scene is data. It is parsed once, overridden key by key, validated once, and then built
-//! into a simulator with [`Scene::build`]. Every key carries its unit and its default in its doc
+//! into a simulator with [`crate::goal::GoalSim::new`] (or the sea simulator). Every key carries its unit and its default in its doc
 //! comment; [`KEYS`] lists them all for help texts and user interfaces.
 
 use serde::{Deserialize, Serialize};

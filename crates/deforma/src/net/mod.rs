@@ -4,6 +4,9 @@
 
 use rayon::prelude::*;
 
+mod fused;
+pub use fused::{FusedReport, FusedScratch};
+
 use crate::scene::{DampingMode, Layout, NetConfig};
 use crate::Vec3s;
 
@@ -38,6 +41,8 @@ pub struct SpringFamily {
     alive: Vec<u64>,
     /// Words per row.
     wpr: usize,
+    /// Broken springs per source row (a row with none takes the unmasked fast path).
+    row_broken: Vec<u32>,
 }
 
 impl SpringFamily {
@@ -54,7 +59,10 @@ impl SpringFamily {
 
     /// Breaks the spring from node (i, j).
     pub fn cut(&mut self, i: usize, j: usize) {
-        self.alive[j * self.wpr + (i >> 6)] &= !(1u64 << (i & 63));
+        if self.is_alive(i, j) {
+            self.alive[j * self.wpr + (i >> 6)] &= !(1u64 << (i & 63));
+            self.row_broken[j] += 1;
+        }
     }
 }
 
@@ -144,6 +152,7 @@ impl Net {
                     kind,
                     alive,
                     wpr,
+                    row_broken: vec![0; ny],
                 }
             })
             .collect();
@@ -355,25 +364,24 @@ impl Net {
         }
     }
 
-    /// Tearing: breaks, in one pass, every live spring whose elastic tension k (l − L) at
-    /// positions `x` exceeds the break force. Returns how many broke.
-    pub fn tear(&mut self, x: &Vec3s) -> usize {
+    /// Tearing, step one: the live springs whose elastic tension k (l − L) at positions `x`
+    /// exceeds the break force, as (family index, source particle).
+    pub fn over_limit(&self, x: &Vec3s) -> Vec<(usize, usize)> {
+        let mut out = Vec::new();
         if !self.break_force.is_finite() {
-            return 0;
+            return out;
         }
         let (nx, ny, k, limit) = (self.nx, self.ny, self.stiffness, self.break_force);
-        let parallel = self.len() >= PARALLEL_THRESHOLD;
-        let mut broken = 0;
-        for fam in &mut self.families {
+        for (fi, fam) in self.families.iter().enumerate() {
             let (di, dj, rest, wpr) = (fam.di, fam.dj, fam.rest_length, fam.wpr);
-            let row = |j: usize, words: &mut [u64]| -> usize {
+            let row = |j: usize| -> Vec<(usize, usize)> {
                 let jq = j as isize + dj;
+                let mut cut = Vec::new();
                 if jq < 0 || jq >= ny as isize {
-                    return 0;
+                    return cut;
                 }
-                let mut cut = 0;
-                for (w, word) in words.iter_mut().enumerate() {
-                    let mut bits = *word;
+                for (w, &word) in fam.alive[j * wpr..(j + 1) * wpr].iter().enumerate() {
+                    let mut bits = word;
                     while bits != 0 {
                         let b = bits.trailing_zeros() as usize;
                         bits &= bits - 1;
@@ -385,27 +393,42 @@ impl Net {
                         let dz = x[2][q] - x[2][p];
                         let l = (dx * dx + dy * dy + dz * dz).sqrt();
                         if k * (l - rest) > limit {
-                            *word &= !(1u64 << b);
-                            cut += 1;
+                            cut.push((fi, p));
                         }
                     }
                 }
                 cut
             };
-            broken += if parallel {
-                fam.alive
-                    .par_chunks_mut(wpr)
-                    .enumerate()
-                    .map(|(j, w)| row(j, w))
-                    .sum::<usize>()
+            if self.len() >= PARALLEL_THRESHOLD {
+                let rows: Vec<Vec<(usize, usize)>> = (0..ny).into_par_iter().map(row).collect();
+                out.extend(rows.into_iter().flatten());
             } else {
-                fam.alive
-                    .chunks_mut(wpr)
-                    .enumerate()
-                    .map(|(j, w)| row(j, w))
-                    .sum()
-            };
+                for j in 0..ny {
+                    out.extend(row(j));
+                }
+            }
         }
-        broken
+        out
+    }
+
+    /// Tearing, step two: removes the marked springs (see [`Net::over_limit`]). Returns how
+    /// many were live.
+    pub fn cut_marked(&mut self, marks: &[(usize, usize)]) -> usize {
+        let mut n = 0;
+        for &(f, p) in marks {
+            let (i, j) = (p % self.nx, p / self.nx);
+            let fam = &mut self.families[f];
+            if fam.is_alive(i, j) {
+                fam.cut(i, j);
+                n += 1;
+            }
+        }
+        n
+    }
+
+    /// Tearing in one call: marks at positions `x`, then removes. Returns how many broke.
+    pub fn tear(&mut self, x: &Vec3s) -> usize {
+        let marks = self.over_limit(x);
+        self.cut_marked(&marks)
     }
 }
