@@ -1,7 +1,10 @@
 //! `deforma`: run, inspect, study, benchmark and export the deforma simulations.
 
+mod bench;
 mod output;
+mod plot;
 mod run;
+mod study;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -33,6 +36,11 @@ enum Command {
     Keys,
     /// Run a scene and print what happened.
     Run(run::RunArgs),
+    /// Sweep one parameter of a scene: a run per value, in parallel, a row each.
+    #[command(after_help = study::help())]
+    Study(study::StudyArgs),
+    /// Time the net's step for each layout and size (the report's cost tables).
+    Bench(bench::BenchArgs),
 }
 
 /// An error and the exit status it gives.
@@ -62,7 +70,8 @@ pub fn load_scene(spec: &str, set: &[String]) -> Result<Scene, Failure> {
     let scene = if looks_like_path {
         let text = std::fs::read_to_string(&path)
             .map_err(|e| Failure::Input(format!("cannot read scene file {spec}: {e}")))?;
-        let mut s = Scene::from_toml_with(&text, set).map_err(|e| Failure::Input(format!("{spec}: {e}")))?;
+        let mut s = Scene::from_toml_with(&text, set)
+            .map_err(|e| Failure::Input(format!("{spec}: {e}")))?;
         if !text.contains("name") {
             s.name = path
                 .file_stem()
@@ -90,7 +99,9 @@ fn main() -> ExitCode {
             }
             Ok(())
         }
-        Command::Show { scene, set } => load_scene(&scene, &set).map(|s| print!("{}", s.to_toml_string())),
+        Command::Show { scene, set } => {
+            load_scene(&scene, &set).map(|s| print!("{}", s.to_toml_string()))
+        }
         Command::Keys => {
             for (k, d) in KEYS {
                 println!("{k:<30} {d}");
@@ -98,6 +109,8 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Run(args) => run::run(&args),
+        Command::Study(args) => study::study(&args),
+        Command::Bench(args) => bench::bench(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -53,7 +53,10 @@ impl RunArgs {
     /// Checks the flags that do not depend on the scene.
     pub fn check(&self) -> Result<(), Failure> {
         if !(self.fps.is_finite() && self.fps > 0.0) {
-            return Err(Failure::Input(format!("--fps {}: must be a finite number > 0", self.fps)));
+            return Err(Failure::Input(format!(
+                "--fps {}: must be a finite number > 0",
+                self.fps
+            )));
         }
         Ok(())
     }
@@ -167,7 +170,10 @@ fn print_goal(scene: &Scene, sim: &GoalSim, s: &GoalSummary) {
         sim.integrator.name()
     );
     let contact = match b.first_contact_time {
-        Some(t) => format!("first contact at {t:.3} s, up to {} contact springs at once", b.max_contacts),
+        Some(t) => format!(
+            "first contact at {t:.3} s, up to {} contact springs at once",
+            b.max_contacts
+        ),
         None => "never touched the net".to_string(),
     };
     println!(

@@ -196,7 +196,13 @@ impl GoalSim {
             gravity: self.gravity,
             contacts: 0,
         };
-        integrate::step(self.integrator, &mut self.state, h, &mut self.scratch, &mut d);
+        integrate::step(
+            self.integrator,
+            &mut self.state,
+            h,
+            &mut self.scratch,
+            &mut d,
+        );
         self.contacts = d.contacts;
     }
 
@@ -216,7 +222,11 @@ impl GoalSim {
                     let who = if p == n {
                         "the ball's".to_string()
                     } else {
-                        format!("particle {p} (i {}, j {})", p % self.net.nx, p / self.net.nx)
+                        format!(
+                            "particle {p} (i {}, j {})",
+                            p % self.net.nx,
+                            p / self.net.nx
+                        )
                     };
                     return Err(SimError::NonFinite {
                         step: self.steps,
@@ -299,11 +309,21 @@ impl GoalSim {
         let g = self.gravity;
         let mut pot = 0.0;
         for p in 0..=n {
-            let m = if p == n { self.ball.mass } else if self.inv_mass[p] > 0.0 { self.net.node_mass } else { 0.0 };
+            let m = if p == n {
+                self.ball.mass
+            } else if self.inv_mass[p] > 0.0 {
+                self.net.node_mass
+            } else {
+                0.0
+            };
             let x = self.state.position(p);
             pot -= m * (g[0] * x[0] + g[1] * x[1] + g[2] * x[2]);
         }
-        self.net_kinetic_energy() + self.ball_kinetic_energy() + self.spring_energy() + self.contact_energy() + pot
+        self.net_kinetic_energy()
+            + self.ball_kinetic_energy()
+            + self.spring_energy()
+            + self.contact_energy()
+            + pot
     }
 
     /// Total linear momentum of net and ball.
@@ -311,7 +331,11 @@ impl GoalSim {
         let n = self.net.len();
         let mut p = [0.0; 3];
         for i in 0..=n {
-            let m = if i == n { self.ball.mass } else { self.net.node_mass };
+            let m = if i == n {
+                self.ball.mass
+            } else {
+                self.net.node_mass
+            };
             for a in 0..3 {
                 p[a] += m * self.state.v[a][i];
             }

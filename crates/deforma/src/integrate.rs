@@ -122,7 +122,13 @@ fn copy3(dst: &mut Vec3s, src: &Vec3s) {
 /// Advances `s` by `dt` with an explicit integrator. `ImplicitEuler` is not handled here (it
 /// needs the Jacobians of the forces; see [`crate::implicit`]); passing it is a logic error and
 /// falls back to symplectic Euler.
-pub fn step(integrator: Integrator, s: &mut State, dt: f64, scratch: &mut Scratch, dyn_: &mut impl Dynamics) {
+pub fn step(
+    integrator: Integrator,
+    s: &mut State,
+    dt: f64,
+    scratch: &mut Scratch,
+    dyn_: &mut impl Dynamics,
+) {
     let n = s.len();
     if scratch.a[0].len() != n {
         scratch.a = zeros3(n);

@@ -1,0 +1,445 @@
+//! `deforma bench`: the report's cost study ("Coste computacional de las diferentes
+//! disposiciones"). For each layout and grid size it counts the springs and times
+//! [`GoalSim::step`], and prints the report's two tables (time and springs, layouts × particle
+//! counts) with the report's own figures beside ours where the sizes match.
+
+use std::fmt::Write as _;
+use std::time::Instant;
+
+use clap::Args;
+use deforma::goal::GoalSim;
+use deforma::net::spring_count;
+use deforma::scene::{Layout, Scene};
+use serde::Serialize;
+
+use crate::{load_scene, Failure};
+
+/// Arguments of `deforma bench`.
+#[derive(Args, Debug, Clone)]
+pub struct BenchArgs {
+    /// `all`, or comma-separated layouts (structural, shear, bend, structural-shear, ...).
+    #[arg(long, default_value = "all")]
+    pub layouts: String,
+    /// Comma-separated particle counts N (the grid shape is chosen and printed: 232 x 15 for the
+    /// report's 3480, ny = 15 where it divides a count up to 10000, else the most nearly square
+    /// factor pair), or explicit shapes NXxNY. Default: the report's 860, 3480, 7860, then
+    /// 62500, 250000 and 1000000.
+    #[arg(long, value_name = "N1,N2,...")]
+    pub particles: Option<String>,
+    /// Timed steps per sample (default: enough for about 4 million spring updates per sample,
+    /// between 1 and 1000).
+    #[arg(long)]
+    pub steps: Option<u64>,
+    /// Samples per cell; the median time per step is reported.
+    #[arg(long, default_value_t = 5)]
+    pub samples: usize,
+    /// Run on a rayon pool of this many threads (default: every core).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Override a key of the benchmarked scene (the seed `goal`): --set sim.integrator=rk4.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Print exactly one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The report's sizes and its two tables, in the order of [`Layout::ALL`].
+const REPORT_SIZES: [usize; 3] = [860, 3480, 7860];
+/// "TIEMPO COMPUTACIONAL" (the report gives no unit).
+const REPORT_TIME: [[Option<f64>; 3]; 7] = [
+    [Some(0.62628035), Some(2.10945155), Some(5.19696183)],
+    [Some(0.43056113), Some(2.08350862), Some(5.47542135)],
+    [Some(0.46146242), Some(2.10411542), Some(5.2934735)],
+    [Some(0.76304267), Some(4.08222115), Some(79.090465)],
+    [Some(0.69336718), Some(3.96077457), Some(57.7663443)],
+    [Some(0.6550887), Some(3.82030541), Some(45.8365383)],
+    [Some(1.04373362), Some(5.49336451), None],
+];
+/// "NÚMERO DE MUELLES".
+const REPORT_SPRINGS: [[Option<usize>; 3]; 7] = [
+    [Some(1597), Some(6713), Some(15340)],
+    [Some(1482), Some(6474), Some(14986)],
+    [Some(1474), Some(6466), Some(14878)],
+    [Some(3079), Some(13187), Some(30335)],
+    [Some(3071), Some(13179), Some(30327)],
+    [Some(2956), Some(12940), Some(29964)],
+    [Some(4553), Some(19653), None],
+];
+
+const DEFAULT_SIZES: [usize; 6] = [860, 3480, 7860, 62_500, 250_000, 1_000_000];
+const MAX_PARTICLES: usize = 16_000_000;
+
+/// What exactly is timed.
+pub const TIMED: &str = "GoalSim::step() alone (forces: springs, damping, contact search over every particle; \
+integration; tear check; finiteness check) on the seed scene `goal` with net.layout and net.nodes swapped in \
+(spacing 40 x 20, border pinned, symplectic Euler, dt 1 ms unless --set), the ball parked 1e9 units away so \
+no contact spring forms, the net plucked (free particles start with small z velocities) so it moves; \
+after one warm-up sample, the median over samples of (sample time / steps)";
+
+/// One (layout, size) cell.
+#[derive(Debug, Clone, Serialize)]
+pub struct Cell {
+    /// Layout name.
+    pub layout: String,
+    /// Particles, nx × ny.
+    pub particles: usize,
+    /// Grid shape.
+    pub nx: usize,
+    /// Grid shape.
+    pub ny: usize,
+    /// Springs of the built net.
+    pub springs: usize,
+    /// SPEC.md's formula for the layout and grid.
+    pub springs_formula: usize,
+    /// Median time per step, s.
+    pub time_per_step_s: f64,
+    /// Fastest sample's time per step, s.
+    pub min_time_per_step_s: f64,
+    /// springs / time per step.
+    pub spring_updates_per_s: f64,
+    /// Nanoseconds per spring per step.
+    pub ns_per_spring: f64,
+    /// Timed steps per sample.
+    pub steps_per_sample: u64,
+    /// Samples.
+    pub samples: usize,
+    /// The report's time at this size, if it has one (no unit given).
+    pub report_time: Option<f64>,
+    /// The report's spring count at this size, if it has one.
+    pub report_springs: Option<usize>,
+}
+
+/// The whole benchmark.
+#[derive(Debug, Clone, Serialize)]
+pub struct BenchResult {
+    /// What is timed.
+    pub timed: &'static str,
+    /// Threads of the machine (available parallelism).
+    pub machine_threads: usize,
+    /// Threads of the pool the benchmark ran on.
+    pub threads: usize,
+    /// `debug` or `release`.
+    pub profile: &'static str,
+    /// Integrator of the timed scene.
+    pub integrator: String,
+    /// Every cell, by size then layout.
+    pub cells: Vec<Cell>,
+    /// Least-squares exponent p of time per step ∝ springs^p over all cells.
+    pub growth_exponent: Option<f64>,
+}
+
+/// A grid shape for a particle count, and whether it was asked for explicitly.
+fn shape_for(n: usize) -> (usize, usize) {
+    if n <= 10_000 && n % 15 == 0 && n / 15 >= 15 {
+        return (n / 15, 15);
+    }
+    let r = (n as f64).sqrt() as usize;
+    for ny in (2..=r.max(2)).rev() {
+        if n % ny == 0 {
+            let nx = n / ny;
+            if nx <= 4 * ny {
+                return (nx, ny);
+            }
+            break;
+        }
+    }
+    let s = ((n as f64).sqrt().round() as usize).max(2);
+    (s, s)
+}
+
+fn parse_sizes(text: Option<&str>) -> Result<Vec<(usize, usize)>, Failure> {
+    let Some(text) = text else {
+        return Ok(DEFAULT_SIZES.iter().map(|&n| shape_for(n)).collect());
+    };
+    let mut out = Vec::new();
+    for part in text.split(',').map(str::trim) {
+        let bad = || {
+            Failure::Input(format!(
+                "--particles {text}: `{part}` is not a particle count (a whole number from 4 to {MAX_PARTICLES}) \
+                 or a grid shape NXxNY (each side >= 2)"
+            ))
+        };
+        let (nx, ny) = if let Some((a, b)) = part.split_once(['x', 'X']) {
+            let nx: usize = a.trim().parse().map_err(|_| bad())?;
+            let ny: usize = b.trim().parse().map_err(|_| bad())?;
+            if nx < 2 || ny < 2 {
+                return Err(bad());
+            }
+            (nx, ny)
+        } else {
+            let n: usize = part.parse().map_err(|_| bad())?;
+            if n < 4 {
+                return Err(bad());
+            }
+            shape_for(n)
+        };
+        if nx.saturating_mul(ny) > MAX_PARTICLES {
+            return Err(bad());
+        }
+        out.push((nx, ny));
+    }
+    Ok(out)
+}
+
+fn parse_layouts(text: &str) -> Result<Vec<Layout>, Failure> {
+    if text.trim() == "all" {
+        return Ok(Layout::ALL.to_vec());
+    }
+    text.split(',')
+        .map(str::trim)
+        .map(|l| {
+            Layout::from_name(l).ok_or_else(|| {
+                let all: Vec<&str> = Layout::ALL.iter().map(|l| l.name()).collect();
+                Failure::Input(format!(
+                    "--layouts {text}: no layout `{l}`; use all or some of {}",
+                    all.join(", ")
+                ))
+            })
+        })
+        .collect()
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn time_cell(
+    base: &Scene,
+    layout: Layout,
+    nx: usize,
+    ny: usize,
+    args: &BenchArgs,
+) -> Result<Cell, Failure> {
+    let mut scene = base.clone();
+    let mut net = scene.net_or_default();
+    net.layout = layout;
+    net.nodes = [nx as u32, ny as u32];
+    scene.net = Some(net);
+    let mut ball = scene.ball_or_default();
+    ball.distance = 1e9;
+    scene.ball = Some(ball);
+    let mut sim = GoalSim::new(&scene)?;
+    // Pluck the net: a smooth, deterministic z velocity on every free particle.
+    let n = sim.net.len();
+    for p in 0..n {
+        if sim.inv_mass[p] > 0.0 {
+            let (i, j) = ((p % nx) as f64, (p / nx) as f64);
+            sim.state.v[2][p] = (0.37 * i).sin() * (0.53 * j).cos();
+        }
+    }
+    let springs = sim.net.live_springs();
+    let steps = args
+        .steps
+        .unwrap_or_else(|| (4_000_000 / springs.max(1)).clamp(1, 1000) as u64);
+    let mut run = |k: u64| -> Result<f64, Failure> {
+        let t = Instant::now();
+        for _ in 0..k {
+            sim.step()?;
+        }
+        Ok(t.elapsed().as_secs_f64() / k as f64)
+    };
+    run(steps)?; // warm-up
+    let mut times = Vec::with_capacity(args.samples);
+    for _ in 0..args.samples {
+        times.push(run(steps)?);
+    }
+    let min = times.iter().copied().fold(f64::INFINITY, f64::min);
+    let t = median(times);
+    let particles = nx * ny;
+    let li = Layout::ALL.iter().position(|&l| l == layout).unwrap_or(0);
+    let ri = REPORT_SIZES.iter().position(|&s| s == particles);
+    Ok(Cell {
+        layout: layout.name().to_string(),
+        particles,
+        nx,
+        ny,
+        springs,
+        springs_formula: spring_count(layout, nx, ny),
+        time_per_step_s: t,
+        min_time_per_step_s: min,
+        spring_updates_per_s: springs as f64 / t,
+        ns_per_spring: t * 1e9 / springs as f64,
+        steps_per_sample: steps,
+        samples: args.samples,
+        report_time: ri.and_then(|r| REPORT_TIME[li][r]),
+        report_springs: ri.and_then(|r| REPORT_SPRINGS[li][r]),
+    })
+}
+
+/// Least-squares slope of log(time) against log(springs).
+fn growth(cells: &[Cell]) -> Option<f64> {
+    if cells.len() < 2 {
+        return None;
+    }
+    let pts: Vec<(f64, f64)> = cells
+        .iter()
+        .map(|c| ((c.springs as f64).ln(), c.time_per_step_s.ln()))
+        .collect();
+    let n = pts.len() as f64;
+    let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
+    let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    (sxx > 0.0).then(|| sxy / sxx)
+}
+
+/// `deforma bench`.
+pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
+    let layouts = parse_layouts(&args.layouts)?;
+    let sizes = parse_sizes(args.particles.as_deref())?;
+    if args.samples == 0 {
+        return Err(Failure::Input("--samples 0: must be at least 1".into()));
+    }
+    if args.steps == Some(0) {
+        return Err(Failure::Input("--steps 0: must be at least 1".into()));
+    }
+    let base = load_scene("goal", &args.set)?;
+    let go = || -> Result<BenchResult, Failure> {
+        let mut cells = Vec::new();
+        for &(nx, ny) in &sizes {
+            for &l in &layouts {
+                cells.push(time_cell(&base, l, nx, ny, args)?);
+            }
+        }
+        Ok(BenchResult {
+            timed: TIMED,
+            machine_threads: std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1),
+            threads: rayon::current_num_threads(),
+            profile: if cfg!(debug_assertions) {
+                "debug"
+            } else {
+                "release"
+            },
+            integrator: base.sim.integrator.name().to_string(),
+            growth_exponent: growth(&cells),
+            cells,
+        })
+    };
+    let result = match args.threads {
+        Some(0) => return Err(Failure::Input("--threads 0: must be at least 1".into())),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| {
+                Failure::Runtime(format!("--threads {n}: cannot build the thread pool: {e}"))
+            })?
+            .install(go)?,
+        None => go()?,
+    };
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string(&result).expect("bench serialises")
+        );
+    } else {
+        print!("{}", tables(&result, &layouts, &sizes));
+    }
+    Ok(())
+}
+
+fn tables(r: &BenchResult, layouts: &[Layout], sizes: &[(usize, usize)]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "deforma bench: {} build, {} threads (machine: {}), integrator {}",
+        r.profile, r.threads, r.machine_threads, r.integrator
+    );
+    let _ = writeln!(s, "timed: {}", r.timed);
+    let shapes: Vec<String> = sizes
+        .iter()
+        .map(|(x, y)| format!("{} = {x} x {y}", x * y))
+        .collect();
+    let _ = writeln!(
+        s,
+        "grids: {} (spacing 40 x 20; the report gives only its 3480 = 232 x 15 shape: its other spring \
+         counts fit no grid exactly)",
+        shapes.join(", ")
+    );
+    let cell = |l: Layout, (nx, ny): (usize, usize)| {
+        r.cells
+            .iter()
+            .find(|c| c.layout == l.name() && c.nx == nx && c.ny == ny)
+    };
+    let has_report = sizes.iter().any(|(x, y)| REPORT_SIZES.contains(&(x * y)));
+    let w = 22;
+    let table = |s: &mut String, title: &str, f: &dyn Fn(&Cell) -> String| {
+        let _ = writeln!(s, "\n{title}");
+        let _ = write!(s, "{:<22}", "layout \\ particles");
+        for (x, y) in sizes {
+            let _ = write!(s, " {:>w$}", x * y);
+        }
+        s.push('\n');
+        for &l in layouts {
+            let _ = write!(s, "{:<22}", l.name());
+            for &sz in sizes {
+                let _ = write!(s, " {:>w$}", cell(l, sz).map(f).unwrap_or_default());
+            }
+            s.push('\n');
+        }
+    };
+    let note = if has_report {
+        " [the report's figure, no unit given]"
+    } else {
+        ""
+    };
+    table(&mut s, &format!("TIME PER STEP (ms){note}"), &|c| {
+        let ours = format!("{:.4}", c.time_per_step_s * 1e3);
+        match c.report_time {
+            Some(t) => format!("{ours} [{t:.3}]"),
+            None => ours,
+        }
+    });
+    let note = if has_report {
+        " [the report's count]"
+    } else {
+        ""
+    };
+    table(&mut s, &format!("NUMBER OF SPRINGS{note}"), &|c| {
+        let mark = if c.springs == c.springs_formula {
+            ""
+        } else {
+            " (!= formula)"
+        };
+        match c.report_springs {
+            Some(n) => format!("{}{mark} [{n}]", c.springs),
+            None => format!("{}{mark}", c.springs),
+        }
+    });
+    table(&mut s, "SPRING UPDATES PER SECOND (millions)", &|c| {
+        format!("{:.1}", c.spring_updates_per_s / 1e6)
+    });
+    table(&mut s, "NANOSECONDS PER SPRING PER STEP", &|c| {
+        format!("{:.2}", c.ns_per_spring)
+    });
+    if let Some(p) = r.growth_exponent {
+        let lo = r
+            .cells
+            .iter()
+            .map(|c| c.ns_per_spring)
+            .fold(f64::INFINITY, f64::min);
+        let hi = r.cells.iter().map(|c| c.ns_per_spring).fold(0.0, f64::max);
+        let _ = writeln!(
+            s,
+            "\ngrowth: time per step ~ springs^{p:.3} (least squares over {} cells); {lo:.2} to {hi:.2} ns per \
+             spring per step",
+            r.cells.len()
+        );
+    }
+    if has_report {
+        let _ = writeln!(
+            s,
+            "the report's times grow much faster than its spring counts (structural-shear: 3079 -> 30335 springs, \
+             x9.9; 0.763 -> 79.09, x104)"
+        );
+    }
+    s
+}
