@@ -27,7 +27,7 @@ pub struct BenchArgs {
     #[arg(long, value_name = "N1,N2,...")]
     pub particles: Option<String>,
     /// Timed steps per sample (default: enough for about 4 million spring updates per sample,
-    /// between 1 and 1000).
+    /// between 2 and 1000).
     #[arg(long)]
     pub steps: Option<u64>,
     /// Samples per cell; the median time per step is reported.
@@ -127,6 +127,8 @@ pub struct BenchResult {
     pub cells: Vec<Cell>,
     /// Least-squares exponent p of time per step ∝ springs^p over all cells.
     pub growth_exponent: Option<f64>,
+    /// The same exponent for each layout alone, over its sizes.
+    pub growth_by_layout: Vec<(String, Option<f64>)>,
 }
 
 /// A grid shape for a particle count, and whether it was asked for explicitly.
@@ -237,7 +239,7 @@ fn time_cell(
     let springs = sim.net.live_springs();
     let steps = args
         .steps
-        .unwrap_or_else(|| (4_000_000 / springs.max(1)).clamp(1, 1000) as u64);
+        .unwrap_or_else(|| (4_000_000 / springs.max(1)).clamp(2, 1000) as u64);
     let mut run = |k: u64| -> Result<f64, Failure> {
         let t = Instant::now();
         for _ in 0..k {
@@ -321,6 +323,17 @@ pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
             },
             integrator: base.sim.integrator.name().to_string(),
             growth_exponent: growth(&cells),
+            growth_by_layout: layouts
+                .iter()
+                .map(|l| {
+                    let mine: Vec<Cell> = cells
+                        .iter()
+                        .filter(|c| c.layout == l.name())
+                        .cloned()
+                        .collect();
+                    (l.name().to_string(), growth(&mine))
+                })
+                .collect(),
             cells,
         })
     };
@@ -433,6 +446,14 @@ fn tables(r: &BenchResult, layouts: &[Layout], sizes: &[(usize, usize)]) -> Stri
              spring per step",
             r.cells.len()
         );
+        let per: Vec<String> = r
+            .growth_by_layout
+            .iter()
+            .filter_map(|(l, p)| p.map(|p| format!("{l} {p:.3}")))
+            .collect();
+        if !per.is_empty() {
+            let _ = writeln!(s, "growth by layout, over its sizes: {}", per.join(", "));
+        }
     }
     if has_report {
         let _ = writeln!(
