@@ -1,0 +1,139 @@
+//! `deforma bench` counts springs by SPEC.md's formulas (`deforma::net::spring_count`) for
+//! every layout and grid it times, uses the report's 232 x 15 shape for 3480 particles (where
+//! its structural 6713 and bend 6466 agree with the formula), and prints the report's two tables.
+//! Only counts and shapes are checked here: speed is shown by running the benchmark, never by a
+//! timed test.
+
+use std::process::Command;
+
+use deforma::net::spring_count;
+use deforma::scene::Layout;
+
+fn deforma(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_deforma"))
+        .args(args)
+        .output()
+        .expect("deforma runs")
+}
+
+#[test]
+fn bench_counts_springs_by_the_formulas() {
+    let out = deforma(&[
+        "bench",
+        "--particles",
+        "860,3480,9x5",
+        "--steps",
+        "1",
+        "--samples",
+        "1",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    let cells = v["cells"].as_array().expect("cells");
+    assert_eq!(cells.len(), 3 * 7, "every layout at every size");
+    for c in cells {
+        let layout = Layout::from_name(c["layout"].as_str().unwrap()).expect("a layout name");
+        let (nx, ny) = (
+            c["nx"].as_u64().unwrap() as usize,
+            c["ny"].as_u64().unwrap() as usize,
+        );
+        assert_eq!(c["particles"].as_u64().unwrap() as usize, nx * ny);
+        let want = spring_count(layout, nx, ny) as u64;
+        assert_eq!(c["springs"].as_u64(), Some(want), "{c}");
+        assert_eq!(c["springs_formula"].as_u64(), Some(want), "{c}");
+        assert!(c["time_per_step_s"].as_f64().unwrap() > 0.0);
+    }
+    let at = |layout: &str, n: u64| {
+        cells
+            .iter()
+            .find(|c| c["layout"] == layout && c["particles"] == n)
+            .unwrap_or_else(|| panic!("{layout} at {n}"))
+    };
+    // The report's 3480 particles: 232 x 15, its structural and bend counts exactly.
+    let s = at("structural", 3480);
+    assert_eq!((s["nx"].as_u64(), s["ny"].as_u64()), (Some(232), Some(15)));
+    assert_eq!(s["springs"], 6713);
+    assert_eq!(s["report_springs"], 6713);
+    assert_eq!(at("bend", 3480)["springs"], 6466);
+    // 860 is not a multiple of 15: the most nearly square grid, 43 x 20.
+    let s = at("shear", 860);
+    assert_eq!((s["nx"].as_u64(), s["ny"].as_u64()), (Some(43), Some(20)));
+    // An explicit shape is kept as given, with no report figures.
+    let s = at("structural-shear-bend", 45);
+    assert_eq!((s["nx"].as_u64(), s["ny"].as_u64()), (Some(9), Some(5)));
+    assert!(s["report_springs"].is_null());
+    for key in ["machine_threads", "threads", "profile", "timed"] {
+        assert!(v.get(key).is_some(), "{key}");
+    }
+    assert_eq!(
+        v["profile"],
+        if cfg!(debug_assertions) {
+            "debug"
+        } else {
+            "release"
+        }
+    );
+}
+
+#[test]
+fn bench_prints_the_reports_two_tables() {
+    let out = deforma(&[
+        "bench",
+        "--layouts",
+        "structural,shear-bend",
+        "--particles",
+        "3480",
+        "--steps",
+        "1",
+        "--samples",
+        "1",
+        "--threads",
+        "1",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    for heading in [
+        "TIME PER STEP (ms)",
+        "NUMBER OF SPRINGS",
+        "SPRING UPDATES PER SECOND",
+    ] {
+        assert!(text.contains(heading), "{heading}: {text}");
+    }
+    assert!(text.contains("3480 = 232 x 15"), "{text}");
+    assert!(text.contains("1 threads"), "{text}");
+    // The report's own figures stand beside ours: 6713 structural springs, 2.109 of time.
+    assert!(
+        text.contains("6713 [6713]") && text.contains("[2.109]"),
+        "{text}"
+    );
+    assert!(
+        text.contains("12934 [12940]"),
+        "shear-bend: formula beside the report's count: {text}"
+    );
+}
+
+#[test]
+fn bench_bad_flags_exit_2() {
+    for (args, says) in [
+        (vec!["bench", "--layouts", "diagonal"], "diagonal"),
+        (vec!["bench", "--particles", "1000,abc"], "abc"),
+        (vec!["bench", "--particles", "3"], "from 4"),
+        (vec!["bench", "--particles", "1x50"], "each side >= 2"),
+        (vec!["bench", "--threads", "0"], "--threads 0"),
+        (vec!["bench", "--steps", "0"], "--steps 0"),
+    ] {
+        let out = deforma(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+}
