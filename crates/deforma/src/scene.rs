@@ -200,7 +200,7 @@ impl TryFrom<toml::Value> for Pinned {
                 "top" => Ok(Pinned::Top),
                 "goal" => Ok(Pinned::Goal),
                 other => Err(format!(
-                    "net.pinned = \"{other}\": must be {}",
+                    "\"{other}\" is not a pin set: must be {}",
                     Pinned::NAMES
                 )),
             },
@@ -219,14 +219,17 @@ impl TryFrom<toml::Value> for Pinned {
                         Some(p) => out.push(p),
                         None => {
                             return Err(format!(
-                                "net.pinned entry {item}: must be [i, j] with integers i, j >= 0"
+                                "entry {item} must be [i, j] with integers i, j >= 0"
                             ))
                         }
                     }
                 }
                 Ok(Pinned::List(out))
             }
-            other => Err(format!("net.pinned = {other}: must be {}", Pinned::NAMES)),
+            other => Err(format!(
+                "{other} is not a pin set: must be {}",
+                Pinned::NAMES
+            )),
         }
     }
 }
@@ -282,7 +285,7 @@ impl TryFrom<toml::Value> for Substeps {
                 Ok(Substeps::Fixed(n as u32))
             }
             other => Err(format!(
-                "sim.substeps = {other}: must be an integer in 1..=1000000 or \"auto\""
+                "{other} is not a sub-step count: must be an integer in 1..=1000000 or \"auto\""
             )),
         }
     }
@@ -594,7 +597,7 @@ impl Scene {
     /// Parses scene TOML text, applies `KEY=VALUE` overrides in order, and validates.
     pub fn from_toml_with(text: &str, overrides: &[String]) -> Result<Scene, SceneError> {
         let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
-            SceneError::Parse(format!("scene TOML does not parse: {}", e.message()))
+            SceneError::Parse(format!("scene TOML does not parse: {e}"))
         })?;
         for o in overrides {
             apply_override(&mut table, o)?;
@@ -607,8 +610,11 @@ impl Scene {
     /// Deserialises an already-parsed table (no validation).
     pub fn from_table(table: toml::Table) -> Result<Scene, SceneError> {
         check_keys(&table)?;
-        Scene::deserialize(toml::Value::Table(table))
-            .map_err(|e| SceneError::Parse(e.message().to_string()))
+        serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            SceneError::Parse(format!("{path}: {}", inner.message()))
+        })
     }
 
     /// The scene as TOML text that [`Scene::from_toml`] reads back to an equal scene.
@@ -896,16 +902,23 @@ fn check_key_name(key: &str) -> Result<(), SceneError> {
         }
     }
     let section = key.split('.').next().unwrap_or("");
+    if ["sim", "net", "ball", "contact", "sea"].contains(&key) {
+        return Err(SceneError::UnknownKey {
+            key: key.to_string(),
+            hint: format!(
+                "[{key}] is a table: set one of its keys, e.g. `deforma keys | grep '^{key}\\.'`"
+            ),
+        });
+    }
     let siblings: Vec<&str> = KEYS
         .iter()
         .map(|(k, _)| *k)
         .filter(|k| k.starts_with(&format!("{section}.")))
         .collect();
     let hint = if siblings.is_empty() {
-        format!(
-            "the sections are sim, net, ball, contact, sea (and the top-level keys name, gravity); \
-             run `deforma keys` for the full list"
-        )
+        "the sections are sim, net, ball, contact, sea (and the top-level keys name, gravity); \
+         run `deforma keys` for the full list"
+            .to_string()
     } else {
         format!("the keys of [{section}] are {}", siblings.join(", "))
     };
