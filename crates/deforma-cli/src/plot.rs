@@ -139,8 +139,9 @@ fn draw(
         let vals: Vec<f64> = ys.iter().flatten().copied().collect();
         let hi = vals.iter().copied().fold(0.0, f64::max);
         let lo = vals.iter().copied().fold(0.0, f64::min);
+        // Headroom above the highest point for the legend (upper right, up to four outcomes).
         let top = if hi > lo {
-            hi + 0.08 * (hi - lo)
+            hi + 0.3 * (hi - lo)
         } else {
             lo + 1.0
         };

@@ -121,15 +121,18 @@ fn trend(
         last = Some(m);
         rows[i] = Some(match prev {
             None => format!(
-                "{}: {what} {m:.3} (the first row: the reference)",
-                lbl(&r.rows[i])
+                "{}: {what} {} (the first row: the reference)",
+                lbl(&r.rows[i]),
+                num(m)
             ),
             Some((p, pm)) => {
                 let good = if rising { m >= pm } else { m <= pm };
                 all &= good;
                 format!(
-                    "{}: {what} {m:.3}, from {pm:.3} at {}; the report expects it to {word}: {}",
+                    "{}: {what} {}, from {} at {}; the report expects it to {word} or stay level: {}",
                     lbl(&r.rows[i]),
+                    num(m),
+                    num(pm),
                     lbl(&r.rows[p]),
                     ok(good)
                 )
@@ -142,18 +145,34 @@ fn trend(
     };
     let ends = if rising { b > a } else { b < a };
     let shown = all && ends && idx.len() >= 2;
+    let (ing, not) = if rising {
+        ("rising", "not rising")
+    } else {
+        ("falling", "not falling")
+    };
     (
         shown,
         format!(
-            "{what} goes from {a:.3} to {b:.3} over the values, {} every step: {}",
-            if all {
-                format!("{word}ing (or level) at")
-            } else {
-                format!("not {word}ing at")
-            },
-            verdict(shown)
+            "{what} goes from {} to {} over the values, {} at every step",
+            num(a),
+            num(b),
+            if all { ing } else { not },
         ),
     )
+}
+
+/// A trend's text with its verdict.
+fn trended((shown, text): (bool, String)) -> String {
+    format!("{text}: {}", verdict(shown))
+}
+
+/// A figure for the text: integers as integers, others with 3 decimals.
+fn num(x: f64) -> String {
+    if x == x.trunc() {
+        fmt_num(x)
+    } else {
+        format!("{x:.3}")
+    }
 }
 
 /// Checks the claims against the rows.
@@ -172,14 +191,13 @@ pub fn check(r: &StudyResult) -> Claims {
                     x.max_deflection
                 }
             };
-            let (_, t) = trend(
+            let mut s = trended(trend(
                 r,
                 "max deflection (ball held or turned back)",
                 held,
                 true,
                 &mut rows,
-            );
-            let mut s = t;
+            ));
             let bend_heavy: Vec<&Row> = r
                 .rows
                 .iter()
@@ -190,7 +208,7 @@ pub fn check(r: &StudyResult) -> Claims {
             if bend_heavy.is_empty() {
                 s.push_str(
                     ". The bend case (mass 10) is not in this run: add --set net.layout=bend \
-                     --set net.break_force=200 and a value >= 10",
+                     and values >= 10",
                 );
             } else {
                 let passed: Vec<String> = bend_heavy
@@ -211,9 +229,21 @@ pub fn check(r: &StudyResult) -> Claims {
             s
         }
         Some(5) => radius(r, &mut rows),
-        Some(6) => trend(r, "max deflection", |x| x.max_deflection, false, &mut rows).1,
+        Some(6) => trended(trend(
+            r,
+            "max deflection",
+            |x| x.max_deflection,
+            false,
+            &mut rows,
+        )),
         Some(7) => nodes(r, &mut rows),
-        Some(8) => trend(r, "max deflection", |x| x.max_deflection, false, &mut rows).1,
+        Some(8) => trended(trend(
+            r,
+            "max deflection",
+            |x| x.max_deflection,
+            false,
+            &mut rows,
+        )),
         Some(9) => damping(r, &mut rows),
         _ => String::new(),
     };
