@@ -373,8 +373,9 @@ fn tables(r: &BenchResult, layouts: &[Layout], sizes: &[(usize, usize)]) -> Stri
         .collect();
     let _ = writeln!(
         s,
-        "grids: {} (spacing 40 x 20; the report gives only its 3480 = 232 x 15 shape: its other spring \
-         counts fit no grid exactly)",
+        "grids: {}\n  (spacing 40 x 20; ny = 15 where 15 divides a count up to 10000, as in the report's \
+         3480 = 232 x 15, the only shape it gives, whose structural and bend counts match; otherwise the \
+         most nearly square factor pair; the report's 860 and 7860 counts fit no grid exactly)",
         shapes.join(", ")
     );
     let cell = |l: Layout, (nx, ny): (usize, usize)| {
