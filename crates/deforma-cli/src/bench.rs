@@ -465,3 +465,53 @@ fn tables(r: &BenchResult, layouts: &[Layout], sizes: &[(usize, usize)]) -> Stri
     }
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_shapes() {
+        // The report's 3480 is 232 x 15; 7860 takes ny = 15 too; 860 is no multiple of 15.
+        assert_eq!(shape_for(3480), (232, 15));
+        assert_eq!(shape_for(7860), (524, 15));
+        assert_eq!(shape_for(860), (43, 20));
+        assert_eq!(shape_for(1_000_000), (1000, 1000));
+        assert_eq!(shape_for(62_500), (250, 250));
+        // A prime has no factor pair: the nearest square, whose count is printed.
+        assert_eq!(shape_for(7919), (89, 89));
+        // Too elongated a factor pair (2 x 4999): the nearest square instead.
+        assert_eq!(shape_for(9998), (100, 100));
+    }
+
+    #[test]
+    fn median_of_odd_and_even() {
+        assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(vec![4.0, 1.0, 2.0, 3.0]), 2.5);
+    }
+
+    #[test]
+    fn growth_exponent_of_a_power_law() {
+        let cell = |springs: usize, t: f64| Cell {
+            layout: "structural".into(),
+            particles: 0,
+            nx: 0,
+            ny: 0,
+            springs,
+            springs_formula: springs,
+            time_per_step_s: t,
+            min_time_per_step_s: t,
+            spring_updates_per_s: 0.0,
+            ns_per_spring: 0.0,
+            steps_per_sample: 1,
+            samples: 1,
+            report_time: None,
+            report_springs: None,
+        };
+        let cells: Vec<Cell> = [1000, 4000, 16000]
+            .iter()
+            .map(|&s| cell(s, 1e-9 * (s as f64).powf(1.5)))
+            .collect();
+        assert!((growth(&cells).unwrap() - 1.5).abs() < 1e-12);
+    }
+}

@@ -866,3 +866,36 @@ fn report_md(r: &StudyResult, plots: &[(String, String)]) -> String {
     }
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_split_at_top_level_commas() {
+        assert_eq!(split_values("1, 2,3"), ["1", "2", "3"]);
+        assert_eq!(
+            split_values("[0,0,-500],[0, 1, 2]"),
+            ["[0,0,-500]", "[0, 1, 2]"]
+        );
+        assert_eq!(split_values("{a = 1, b = 2},x"), ["{a = 1, b = 2}", "x"]);
+        assert_eq!(split_values("1,,2"), ["1", "", "2"]);
+    }
+
+    #[test]
+    fn numbers_print_without_needless_digits() {
+        assert_eq!(fmt_num(1000.0), "1000");
+        assert_eq!(fmt_num(0.5), "0.5");
+        assert_eq!(fmt_num(-3.0), "-3");
+    }
+
+    #[test]
+    fn nodes_keep_the_net_extent() {
+        let base = Scene::builtin("goal").unwrap();
+        let def = STUDIES.iter().find(|d| d.name == "nodes").unwrap();
+        let (v, sets) = assignments(def, "39", &base).ok().unwrap();
+        assert_eq!(v, Value::Num(39.0));
+        // The seed net is 19 x 40 = 760 wide and 19 x 20 = 380 high: 38 gaps of 20 and 10.
+        assert_eq!(sets, ["net.nodes=[39, 39]", "net.spacing=[20.0, 10.0]"]);
+    }
+}
