@@ -1,7 +1,10 @@
 //! `deforma`: run, inspect, study, benchmark and export the deforma simulations.
 
+mod bench;
 mod output;
+mod plot;
 mod run;
+mod study;
 mod view;
 
 use std::path::PathBuf;
@@ -34,6 +37,11 @@ enum Command {
     Keys,
     /// Run a scene and print what happened.
     Run(run::RunArgs),
+    /// Sweep one parameter of a scene: a run per value, in parallel, a row each.
+    #[command(after_help = study::help())]
+    Study(study::StudyArgs),
+    /// Time the net's step for each layout and size (the report's cost tables).
+    Bench(bench::BenchArgs),
     /// Open the interactive viewer on a scene (needs the deforma-viewer binary).
     View(view::ViewArgs),
     /// Serve the web viewer (built by scripts/build-web.sh) on 127.0.0.1.
@@ -67,7 +75,8 @@ pub fn load_scene(spec: &str, set: &[String]) -> Result<Scene, Failure> {
     let scene = if looks_like_path {
         let text = std::fs::read_to_string(&path)
             .map_err(|e| Failure::Input(format!("cannot read scene file {spec}: {e}")))?;
-        let mut s = Scene::from_toml_with(&text, set).map_err(|e| Failure::Input(format!("{spec}: {e}")))?;
+        let mut s = Scene::from_toml_with(&text, set)
+            .map_err(|e| Failure::Input(format!("{spec}: {e}")))?;
         if !text.contains("name") {
             s.name = path
                 .file_stem()
@@ -95,7 +104,9 @@ fn main() -> ExitCode {
             }
             Ok(())
         }
-        Command::Show { scene, set } => load_scene(&scene, &set).map(|s| print!("{}", s.to_toml_string())),
+        Command::Show { scene, set } => {
+            load_scene(&scene, &set).map(|s| print!("{}", s.to_toml_string()))
+        }
         Command::Keys => {
             for (k, d) in KEYS {
                 println!("{k:<30} {d}");
@@ -103,6 +114,8 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Run(args) => run::run(&args),
+        Command::Study(args) => study::study(&args),
+        Command::Bench(args) => bench::bench(&args),
         Command::View(args) => view::view(&args),
         Command::Serve(args) => view::serve(&args),
     };
