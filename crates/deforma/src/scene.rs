@@ -384,8 +384,13 @@ pub struct BallConfig {
     pub density: Option<f64>,
     /// Sea scene: initial centre `[x, y, z]`, units. Default `[0, 0, 0]`.
     pub position: [f64; 3],
-    /// Sea scene: density of the water, mass per cubic unit. Default 0.001.
+    /// Sea scene: density of the water, mass per cubic unit. Default 0.001 (1000 kg/m³ in
+    /// kilograms per cubic centimetre).
     pub water_density: f64,
+    /// Sea scene, buoyant ball: water drag rate, 1/s (force −drag · mass · submerged fraction
+    /// · velocity relative to the water). Default 8.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drag: Option<f64>,
 }
 
 impl Default for BallConfig {
@@ -399,6 +404,7 @@ impl Default for BallConfig {
             density: None,
             position: [0.0, 0.0, 0.0],
             water_density: 0.001,
+            drag: None,
         }
     }
 }
@@ -536,21 +542,24 @@ pub const KEYS: &[(&str, &str)] = &[
     ("ball.mass", "ball mass (default 3); sea: or give ball.density"),
     ("ball.velocity", "goal: initial velocity [x, y, z], units/s (default [0, 0, -500])"),
     ("ball.distance", "goal: ball centre to net plane, units (default 200)"),
-    ("ball.mode", "sea: kinematic | buoyant (default kinematic)"),
-    ("ball.density", "sea: ball density, mass per cubic unit (instead of mass)"),
-    ("ball.position", "sea: initial centre [x, y, z], units (default [0, 0, 0])"),
-    ("ball.water_density", "sea: water density, mass per cubic unit (default 0.001)"),
+    ("ball.mode", "sea: kinematic (rides the surface) | buoyant (gravity, Archimedes, drag) (default kinematic)"),
+    ("ball.density", "sea: ball density, mass per cubic unit, instead of mass (default a tenth of the water's)"),
+    ("ball.position", "sea: initial centre [x, y, z], units; kinematic uses x, z only (default [0, 0, 0])"),
+    ("ball.water_density", "sea: water density, mass per cubic unit (default 0.001 = 1000 kg/m³ in kg/cm³)"),
+    ("ball.drag", "sea, buoyant: water drag rate, 1/s (default 8)"),
     ("contact.stiffness", "contact spring stiffness (default 500)"),
     ("contact.activation_distance", "contact spring exists below this distance (default 51)"),
     ("contact.rest_length", "contact spring rest length; it only pushes (default 51)"),
     ("contact.mode", "springs | swept (default springs)"),
-    ("sea.size", "size of the height map [x, z], units"),
-    ("sea.resolution", "grid points [nx, nz], each >= 2"),
-    ("sea.preset", "calm | rough: draw sea.count waves from the report's table"),
-    ("sea.count", "number of waves a preset draws"),
-    ("sea.seed", "seed of a preset's random draws"),
-    ("sea.kind", "kind of the waves a preset draws: directional | radial | gerstner"),
-    ("sea.steepness", "steepness Q of the Gerstner waves a preset draws, in [0, 1]"),
+    ("sea.size", "size of the height map [x, z], units, centred on the origin (default [4000, 4000])"),
+    ("sea.resolution", "grid points [nx, nz], each >= 2, at most 4096 x 4096 in all (default [128, 128])"),
+    ("sea.preset", "calm | rough: draw sea.count waves from the report's table (default none)"),
+    ("sea.count", "preset: number of waves drawn, 1..=1024 (default 8)"),
+    ("sea.seed", "preset: seed of the draws (default 1)"),
+    ("sea.kind", "preset: kind of the waves drawn: directional | radial | gerstner (default gerstner)"),
+    ("sea.steepness", "preset: total Gerstner steepness S in [0, 1], Q_i = min(1, S / (N A_i W_i)) (default 0.5)"),
+    ("sea.direction", "preset: mean wave direction D [x, z]; crests travel towards -D (default [1, 0])"),
+    ("sea.spread", "preset: half-angle of the cone of directions, degrees in [0, 180] (default 30)"),
     ("sea.waves", "list of waves: kind, amplitude, wavelength, speed, direction | epicentre, steepness"),
 ];
 
@@ -658,7 +667,7 @@ impl Scene {
             SceneKind::Goal => self.validate_goal(),
             SceneKind::Sea => {
                 self.sea.as_ref().expect("sea scene").validate()?;
-                crate::waves::validate_sea_ball(&self.ball_or_default(), self.ball.is_some())
+                crate::waves::validate_sea_ball(&self.ball_or_default(), self.ball.is_some(), self.gravity)
             }
         }
     }
@@ -723,6 +732,9 @@ impl Scene {
                 b.density.unwrap_or_default(),
                 "only a sea scene's ball has a density; give ball.mass",
             ));
+        }
+        if let Some(d) = b.drag {
+            return Err(SceneError::invalid("ball.drag", d, "only a sea scene's ball has a water drag"));
         }
         positive("ball.mass", b.goal_mass())?;
         finite_vec("ball.velocity", &b.velocity)?;

@@ -1,0 +1,283 @@
+//! [`SeaSim`]: the waves, their height map and the beach ball, stepped together, and
+//! [`SeaSummary`], what a run reports.
+
+use serde::Serialize;
+
+use super::ball::FloatingBall;
+use super::heightmap::HeightMap;
+use super::wave::{sample_surface, steepness_sum, surface_height, SurfaceSample, Wave, WaveKind};
+use super::WaveSpec;
+use crate::error::{SceneError, SimError};
+use crate::scene::{BallMode, Scene, SceneKind};
+
+/// A sea: waves on a height map, and maybe a floating ball.
+#[derive(Debug, Clone)]
+pub struct SeaSim {
+    /// The waves simulated (a preset's draws resolved).
+    pub waves: Vec<Wave>,
+    /// The height map, displaced to [`SeaSim::time`].
+    pub map: HeightMap,
+    /// The beach ball, if the scene has a `[ball]`.
+    pub ball: Option<FloatingBall>,
+    /// Simulated time, s.
+    pub time: f64,
+    /// Time step, s.
+    pub dt: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Uniform gravity, units/s² (the buoyant ball's).
+    pub gravity: [f64; 3],
+    /// Lowest height of the map over the run so far.
+    pub height_min: f64,
+    /// Highest height of the map over the run so far.
+    pub height_max: f64,
+    /// Largest [`SeaSim::surface_gap`] over the run so far (at every step).
+    pub max_surface_gap: f64,
+}
+
+impl SeaSim {
+    /// Builds the simulator of a sea scene: resolves the waves, displaces the map to t = 0 and
+    /// puts the ball in place (a kinematic ball on the surface point above `ball.position`'s
+    /// x and z).
+    pub fn new(scene: &Scene) -> Result<SeaSim, SceneError> {
+        if scene.kind() != SceneKind::Sea {
+            return Err(SceneError::invalid(
+                "sea",
+                "(missing)",
+                "this is a goal-net scene, not a sea scene: it has no [sea]",
+            ));
+        }
+        scene.validate()?;
+        let cfg = scene.sea.as_ref().expect("sea scene");
+        let waves = cfg.resolve_waves()?;
+        let mut map = HeightMap::new(
+            cfg.resolution[0] as usize,
+            cfg.resolution[1] as usize,
+            cfg.size,
+        );
+        let (lo, hi) = map.update(&waves, 0.0);
+        let ball = scene.ball.as_ref().map(|b| {
+            let mut ball = FloatingBall::from_config(b);
+            if ball.mode == BallMode::Kinematic {
+                ball.anchor =
+                    super::find_rest_point(&waves, b.position[0], b.position[2], 0.0).rest;
+                ball.place_kinematic(&waves, 0.0);
+                ball.rotation = [1.0, 0.0, 0.0, 0.0];
+            }
+            ball
+        });
+        let mut sim = SeaSim {
+            waves,
+            map,
+            ball,
+            time: 0.0,
+            dt: scene.sim.dt,
+            steps: 0,
+            gravity: scene.gravity,
+            height_min: lo,
+            height_max: hi,
+            max_surface_gap: 0.0,
+        };
+        if let Some(b) = &sim.ball {
+            sim.max_surface_gap = sim.surface_gap(b, 0.0);
+        }
+        Ok(sim)
+    }
+
+    /// One step of `dt`:
+    /// 1. advance the ball to t + dt (kinematic: onto its surface particle at t + dt; buoyant:
+    ///    one symplectic-Euler step with the forces at t);
+    /// 2. displace the height map to t + dt, in place;
+    /// 3. record the height range and the ball's surface gap;
+    /// 4. check: a non-finite ball stops the run with an error.
+    pub fn step(&mut self) -> Result<(), SimError> {
+        let t0 = self.time;
+        let t1 = (self.steps + 1) as f64 * self.dt;
+        if let Some(b) = &mut self.ball {
+            advance(b, &self.waves, t0, t1, self.gravity);
+        }
+        let (lo, hi) = self.map.update(&self.waves, t1);
+        self.steps += 1;
+        self.time = t1;
+        self.height_min = self.height_min.min(lo);
+        self.height_max = self.height_max.max(hi);
+        if let Some(b) = self.ball {
+            self.check(&b)?;
+            self.max_surface_gap = self.max_surface_gap.max(self.surface_gap(&b, t1));
+        }
+        Ok(())
+    }
+
+    /// Takes `steps` steps.
+    pub fn run(&mut self, steps: u64) -> Result<(), SimError> {
+        for _ in 0..steps {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    fn check(&self, b: &FloatingBall) -> Result<(), SimError> {
+        for (what, v) in [("position", b.position), ("velocity", b.velocity)] {
+            if !v.iter().all(|c| c.is_finite()) {
+                return Err(SimError::NonFinite {
+                    step: self.steps,
+                    time: self.time,
+                    what: format!("the beach ball's {what}"),
+                    value: format!("{v:?}"),
+                    dt: self.dt,
+                    integrator: "symplectic-euler".to_string(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The height of the displaced surface above (x, z) now (see [`super::find_rest_point`]).
+    pub fn surface_height(&self, x: f64, z: f64) -> f64 {
+        surface_height(&self.waves, x, z, self.time)
+    }
+
+    /// The height of the displaced surface above (x, z) at time `t`.
+    pub fn surface_height_at(&self, x: f64, z: f64, t: f64) -> f64 {
+        surface_height(&self.waves, x, z, t)
+    }
+
+    /// The surface above (x, z) now: rest point, point, normal, water velocity.
+    pub fn sample(&self, x: f64, z: f64) -> SurfaceSample {
+        sample_surface(&self.waves, x, z, self.time)
+    }
+
+    /// Vertical distance between where `ball` floats (its centre less
+    /// [`FloatingBall::float_offset`]) and the surface under its centre at time `t`. About 0 for
+    /// a kinematic ball (the height query's tolerance); for a buoyant one, how far it bobs from
+    /// its resting draft.
+    pub fn surface_gap(&self, ball: &FloatingBall, t: f64) -> f64 {
+        let p = ball.position;
+        (p[1] - ball.float_offset - surface_height(&self.waves, p[0], p[2], t)).abs()
+    }
+
+    /// The ball at time `t` ≥ [`SeaSim::time`] without changing the simulation: a kinematic
+    /// ball exactly on its surface particle at `t`; a buoyant one advanced from the current
+    /// state by one step of length `t − time` (the same scheme as [`SeaSim::step`]). For
+    /// output frames at times between steps.
+    pub fn ball_at(&self, t: f64) -> Option<FloatingBall> {
+        let mut b = self.ball?;
+        advance(
+            &mut b,
+            &self.waves,
+            self.time,
+            t.max(self.time),
+            self.gravity,
+        );
+        Some(b)
+    }
+
+    /// `[nx, nz]` of the height map.
+    pub fn resolution(&self) -> [usize; 2] {
+        [self.map.nx, self.map.nz]
+    }
+
+    /// What the run so far reports.
+    pub fn summary(&self, scene: &str) -> SeaSummary {
+        SeaSummary {
+            scene: scene.to_string(),
+            steps: self.steps,
+            time: self.time,
+            sea: SeaInfo {
+                waves: self.waves.iter().map(wave_spec).collect(),
+                resolution: self.resolution(),
+                size: self.map.size,
+                height_min: self.height_min,
+                height_max: self.height_max,
+                steepness_sum: steepness_sum(&self.waves),
+            },
+            ball: self.ball.map(|b| BallSummary {
+                mode: b.mode,
+                radius: b.radius,
+                mass: b.mass,
+                float_offset: b.float_offset,
+                position: b.position,
+                velocity: b.velocity,
+                rotation: b.rotation,
+                max_surface_gap: self.max_surface_gap,
+            }),
+        }
+    }
+}
+
+fn advance(b: &mut FloatingBall, waves: &[Wave], t0: f64, t1: f64, gravity: [f64; 3]) {
+    match b.mode {
+        BallMode::Kinematic => b.place_kinematic(waves, t1),
+        BallMode::Buoyant => {
+            if t1 > t0 {
+                b.step_buoyant(waves, t0, t1 - t0, gravity)
+            }
+        }
+    }
+}
+
+fn wave_spec(w: &Wave) -> WaveSpec {
+    let radial = w.kind == WaveKind::Radial;
+    WaveSpec {
+        kind: w.kind,
+        amplitude: w.amplitude,
+        wavelength: w.wavelength,
+        speed: w.speed,
+        direction: (!radial).then_some(w.direction),
+        epicentre: radial.then_some(w.epicentre),
+        steepness: Some(w.effective_steepness()),
+    }
+}
+
+/// What a sea run reports (`deforma run SEA --json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SeaSummary {
+    /// Scene name.
+    pub scene: String,
+    /// Steps taken.
+    pub steps: u64,
+    /// Simulated time, s.
+    pub time: f64,
+    /// The sea.
+    pub sea: SeaInfo,
+    /// The ball, or null.
+    pub ball: Option<BallSummary>,
+}
+
+/// The sea part of a [`SeaSummary`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SeaInfo {
+    /// The waves simulated, as `[[sea.waves]]` entries (a preset's draws resolved).
+    pub waves: Vec<WaveSpec>,
+    /// `[nx, nz]`.
+    pub resolution: [usize; 2],
+    /// `[x, z]`, units.
+    pub size: [f64; 2],
+    /// Lowest height of the map over the run.
+    pub height_min: f64,
+    /// Highest height of the map over the run.
+    pub height_max: f64,
+    /// Σ Q_i A_i W_i (below 1: the surface does not loop).
+    pub steepness_sum: f64,
+}
+
+/// The ball part of a [`SeaSummary`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BallSummary {
+    /// `"kinematic"` or `"buoyant"`.
+    pub mode: BallMode,
+    /// Radius, units.
+    pub radius: f64,
+    /// Mass.
+    pub mass: f64,
+    /// Height of the centre above the waterline when floating at rest, units.
+    pub float_offset: f64,
+    /// Final centre.
+    pub position: [f64; 3],
+    /// Final velocity.
+    pub velocity: [f64; 3],
+    /// Final orientation `[w, x, y, z]`.
+    pub rotation: [f64; 4],
+    /// Largest gap between where the ball floats and the surface under it, over the run.
+    pub max_surface_gap: f64,
+}

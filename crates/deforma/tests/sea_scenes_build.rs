@@ -1,0 +1,30 @@
+//! Every built-in sea scene builds, does not loop, and its ball starts and stays on the surface.
+
+use deforma::scene::{Scene, SceneKind};
+use deforma::waves::SeaSim;
+
+#[test]
+fn built_in_sea_scenes_build_and_step() {
+    for name in Scene::builtin_names() {
+        let scene = Scene::builtin(name).unwrap();
+        if scene.kind() != SceneKind::Sea {
+            continue;
+        }
+        let mut sim = SeaSim::new(&scene).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(!sim.waves.is_empty(), "{name} has waves");
+        // Gerstner seas must not loop: Σ Q A W < 1.
+        assert!(deforma::waves::steepness_sum(&sim.waves) < 1.0, "{name}");
+        sim.run(20).unwrap();
+        let b = sim.ball.expect("every built-in sea has a ball");
+        // The kinematic ball rides its surface particle; the gap is the height query's
+        // tolerance (1e-9 of the scale, ~1e-5 units) at most.
+        let gap = sim.surface_gap(&b, sim.time);
+        assert!(gap < 1e-5, "{name}: gap {gap}");
+        assert!(
+            sim.max_surface_gap < 1e-5,
+            "{name}: max gap {}",
+            sim.max_surface_gap
+        );
+        assert!(sim.height_max > sim.height_min, "{name}");
+    }
+}
