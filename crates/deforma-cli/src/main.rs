@@ -1,7 +1,9 @@
 //! `deforma`: run, inspect, study, benchmark and export the deforma simulations.
 
+mod obj;
 mod output;
 mod run;
+mod sea;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

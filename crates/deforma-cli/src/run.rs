@@ -7,6 +7,7 @@ use clap::Args;
 use deforma::goal::{GoalRecorder, GoalSim, GoalSummary};
 use deforma::scene::{Scene, SceneKind};
 
+use crate::obj::{FrameFormat, FrameWriter, ObjText};
 use crate::output::OutputSet;
 use crate::{load_scene, Failure};
 
@@ -33,6 +34,9 @@ pub struct RunArgs {
     /// Output frame rate of series.csv rows and frames: frame k is the state at time k / FPS.
     #[arg(long, default_value_t = 60.0)]
     pub fps: f64,
+    /// With --out: also write one file per output frame, DIR/frames/frame_00000.obj ...
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    pub frames: Option<FrameFormat>,
 }
 
 impl RunArgs {
@@ -55,6 +59,11 @@ impl RunArgs {
         if !(self.fps.is_finite() && self.fps > 0.0) {
             return Err(Failure::Input(format!("--fps {}: must be a finite number > 0", self.fps)));
         }
+        if self.frames.is_some() && self.out.is_none() {
+            return Err(Failure::Input(
+                "--frames obj: needs --out DIR (the frames go to DIR/frames/frame_00000.obj ...)".to_string(),
+            ));
+        }
         Ok(())
     }
 }
@@ -65,10 +74,7 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
     let scene = load_scene(&args.scene, &args.set)?;
     match scene.kind() {
         SceneKind::Goal => run_goal(args, &scene),
-        SceneKind::Sea => Err(Failure::Input(format!(
-            "scene {}: sea scenes are not supported by this build yet",
-            scene.name
-        ))),
+        SceneKind::Sea => crate::sea::run_sea(args, &scene),
     }
 }
 
@@ -119,8 +125,22 @@ fn run_goal(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
             sim.cg_iterations
         );
     };
+    let mut obj_frames = match (&args.out, args.frames) {
+        (Some(dir), Some(FrameFormat::Obj)) => Some(FrameWriter::new(dir)?),
+        _ => None,
+    };
+    let obj_frame = |sim: &GoalSim, w: &mut Option<FrameWriter>| -> Result<(), Failure> {
+        if let Some(w) = w {
+            let mut obj = ObjText::new(&format!("frame {} at t = {} s (step {})", w.len(), sim.time, sim.steps));
+            obj.net(sim);
+            obj.ball(sim.ball_position(), sim.ball.radius, [1.0, 0.0, 0.0, 0.0]);
+            w.write(&obj.finish())?;
+        }
+        Ok(())
+    };
     if args.out.is_some() && frames.first() == Some(&0) {
         row(&sim, &rec, &mut series);
+        obj_frame(&sim, &mut obj_frames)?;
         next = 1;
     }
     for _ in 0..steps {
@@ -128,23 +148,31 @@ fn run_goal(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
         rec.observe(&sim);
         if args.out.is_some() && next < frames.len() && sim.steps == frames[next] {
             row(&sim, &rec, &mut series);
+            obj_frame(&sim, &mut obj_frames)?;
             next += 1;
         }
     }
     let summary = rec.summary(&sim, &scene.name);
     let json = serde_json::to_string(&summary).expect("summary serialises");
+    let mut frames_written = None;
     if let Some(dir) = &args.out {
         let mut out = OutputSet::default();
         out.add("summary.json", format!("{json}\n").into_bytes());
         out.add("series.csv", series.into_bytes());
         out.commit(dir)?;
+        if let Some(w) = obj_frames {
+            frames_written = Some(w.commit()?);
+        }
     }
     if args.json {
         println!("{json}");
     } else {
         print_goal(scene, &sim, &summary);
         if let Some(dir) = &args.out {
-            println!("wrote {}/summary.json and series.csv", dir.display());
+            match frames_written {
+                Some(n) => println!("wrote {}/summary.json, series.csv and {n} frames in frames/", dir.display()),
+                None => println!("wrote {}/summary.json and series.csv", dir.display()),
+            }
         }
     }
     Ok(())
