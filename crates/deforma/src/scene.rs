@@ -387,8 +387,8 @@ pub struct BallConfig {
     /// Sea scene: density of the water, mass per cubic unit. Default 0.001 (1000 kg/m³ in
     /// kilograms per cubic centimetre).
     pub water_density: f64,
-    /// Sea scene, buoyant ball: water drag rate, 1/s (force −drag · mass · submerged fraction
-    /// · velocity relative to the water). Default 8.
+    /// Sea scene, buoyant ball: water drag rate, 1/s (force −drag · mass of water displaced ·
+    /// velocity relative to the water; at rest afloat, the damping rate). Default 8.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub drag: Option<f64>,
 }
@@ -546,7 +546,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ("ball.density", "sea: ball density, mass per cubic unit, instead of mass (default a tenth of the water's)"),
     ("ball.position", "sea: initial centre [x, y, z], units; kinematic uses x, z only (default [0, 0, 0])"),
     ("ball.water_density", "sea: water density, mass per cubic unit (default 0.001 = 1000 kg/m³ in kg/cm³)"),
-    ("ball.drag", "sea, buoyant: water drag rate, 1/s (default 8)"),
+    ("ball.drag", "sea, buoyant: water drag rate, 1/s: force -drag * displaced water mass * relative velocity (default 8)"),
     ("contact.stiffness", "contact spring stiffness (default 500)"),
     ("contact.activation_distance", "contact spring exists below this distance (default 51)"),
     ("contact.rest_length", "contact spring rest length; it only pushes (default 51)"),
@@ -557,7 +557,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ("sea.count", "preset: number of waves drawn, 1..=1024 (default 8)"),
     ("sea.seed", "preset: seed of the draws (default 1)"),
     ("sea.kind", "preset: kind of the waves drawn: directional | radial | gerstner (default gerstner)"),
-    ("sea.steepness", "preset: total Gerstner steepness S in [0, 1], Q_i = min(1, S / (N A_i W_i)) (default 0.5)"),
+    ("sea.steepness", "preset: total Gerstner steepness S in [0, 1], Q_i = min(1, S / (N A_i W_i)); gerstner only (default 0.5)"),
     ("sea.direction", "preset: mean wave direction D [x, z]; crests travel towards -D (default [1, 0])"),
     ("sea.spread", "preset: half-angle of the cone of directions, degrees in [0, 180] (default 30)"),
     ("sea.waves", "list of waves: kind, amplitude, wavelength, speed, direction | epicentre, steepness"),

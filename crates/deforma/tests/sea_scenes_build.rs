@@ -16,8 +16,9 @@ fn built_in_sea_scenes_build_and_step() {
         assert!(deforma::waves::steepness_sum(&sim.waves) < 1.0, "{name}");
         sim.run(20).unwrap();
         let b = sim.ball.expect("every built-in sea has a ball");
-        // The kinematic ball rides its surface particle; the gap is the height query's
-        // tolerance (1e-9 of the scale, ~1e-5 units) at most.
+        // The kinematic ball rides its surface particle; the gap comes from the height query's
+        // tolerance (1e-11 of the scale, ~1e-8 units) times the slope over 1 − K (see
+        // kinematic_ball_on_surface.rs): well below 1e-5.
         let gap = sim.surface_gap(&b, sim.time);
         assert!(gap < 1e-5, "{name}: gap {gap}");
         assert!(

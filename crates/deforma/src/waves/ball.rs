@@ -7,10 +7,12 @@ use std::f64::consts::PI;
 use super::wave::{sample_surface, sum_displacement, sum_velocity, Wave};
 use crate::scene::{BallConfig, BallMode};
 
-/// Default `ball.drag`, 1/s. For a ball of half the water's density (radius 50, gravity 981)
-/// the heave frequency is ω = √(3g / 2R) ≈ 5.4 rad/s, and this drag (c/m = drag · ½ at half
-/// submersion) gives a damping ratio of about 0.37: it bobs two or three times and settles
-/// within a few seconds, as a light ball does.
+/// Default `ball.drag`, 1/s. The drag force is −drag · ρ_w V_sub · (v − u): proportional to
+/// the mass of the water displaced, so a ball floating at rest (ρ_w V_sub = m) is damped at
+/// the rate c / m = drag whatever its density. Its heave frequency is
+/// ω² = ρ_w g π (2Rh − h²) / m (h the draft): ω ≈ 5.4 rad/s for half the water's density,
+/// ≈ 9.6 rad/s for a tenth (radius 50, gravity 981), so the damping ratio drag / 2ω is 0.4–0.75:
+/// it bobs once or twice and settles within a second or two.
 pub const DEFAULT_DRAG: f64 = 8.0;
 
 /// Density of a sea ball given neither `ball.mass` nor `ball.density`: a tenth of the water's.
@@ -65,8 +67,9 @@ pub struct FloatingBall {
     pub mode: BallMode,
     /// Density of the water, mass per cubic unit.
     pub water_density: f64,
-    /// Buoyant mode: drag rate, 1/s; the drag force is −drag · mass · (submerged fraction) ·
-    /// (v − u), u the water's velocity at the surface point under the ball.
+    /// Buoyant mode: drag rate, 1/s; the drag force is −drag · ρ_w V_sub · (v − u), ρ_w V_sub
+    /// the mass of water displaced and u the water's velocity at the surface point under the
+    /// ball.
     pub drag: f64,
     /// Height of the centre above the waterline when floating at rest: radius − the draft at
     /// which the submerged cap's volume times the water's density is the mass. The kinematic
@@ -177,11 +180,12 @@ impl FloatingBall {
         let c = self.position;
         let s = sample_surface(waves, c[0], c[2], t);
         let vsub = self.submerged_volume(s.point, s.normal);
-        let lift = 1.0 - self.water_density * vsub / self.mass;
-        let frac = vsub / self.volume();
+        // displaced water mass over the ball's mass
+        let displaced = self.water_density * vsub / self.mass;
         let mut a = [0.0; 3];
         for k in 0..3 {
-            a[k] = gravity[k] * lift - self.drag * frac * (self.velocity[k] - s.velocity[k]);
+            a[k] = gravity[k] * (1.0 - displaced)
+                - self.drag * displaced * (self.velocity[k] - s.velocity[k]);
         }
         a
     }

@@ -209,7 +209,8 @@ pub struct SeaConfig {
     /// Preset: kind of the waves drawn. Default `"gerstner"`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub kind: Option<WaveKind>,
-    /// Preset, Gerstner: total steepness S in [0, 1]; wave i gets
+    /// Preset, Gerstner: total steepness S in [0, 1] (only Gerstner waves have one, so other
+    /// kinds leave it unused); wave i gets
     /// Q_i = min(1, S / (N A_i W_i)), so that Σ Q_i A_i W_i ≤ S ≤ 1 and the surface never loops.
     /// Default 0.5.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -307,13 +308,6 @@ impl SeaConfig {
                 "sea.steepness",
                 p.steepness,
                 "must be in [0, 1]",
-            ));
-        }
-        if p.steepness != 0.0 && p.kind != WaveKind::Gerstner && self.steepness.is_some() {
-            return Err(SceneError::invalid(
-                "sea.steepness",
-                p.steepness,
-                "only gerstner waves have a steepness (sea.kind is not gerstner)",
             ));
         }
         let d = p.direction;

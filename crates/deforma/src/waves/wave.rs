@@ -338,7 +338,8 @@ pub struct RestPoint {
 /// p + h(p) = (x, z), h the summed horizontal displacement (only Gerstner waves have one), by
 /// Newton's method on the analytic 2 × 2 Jacobian I + ∂h/∂p, with step halving, falling back to
 /// the fixed-point step p ← (x, z) − h(p) where the Jacobian is singular. It stops when the
-/// residual |p + h(p) − (x, z)| is within `1e-9 · (1 + max(|x|, |z|) + Σ A_i)` units, or after
+/// residual |p + h(p) − (x, z)| is within `1e-11 · (1 + max(|x|, |z|) + Σ A_i)` units (a few hundred times the rounding
+/// error of the residual itself), or after
 /// [`MAX_ITERATIONS`] iterations.
 ///
 /// When it converges: let K = Σ Q_i A_i W_i ([`steepness_sum`]). Each wave's ∂h/∂p is
@@ -350,11 +351,14 @@ pub struct RestPoint {
 /// steepness in [0, 1] with A W < 1 (the report's seas: A W ≤ 0.63) and the presets, which
 /// keep K ≤ `sea.steepness` ≤ 1. At K = 1 a single wave's crest is a cusp where the Jacobian
 /// is singular; the iteration still converges there, more slowly. If K > 1 the surface may
-/// fold over itself, several rest points may land on (x, z), and the one returned is the one
-/// the iteration reaches; `converged` says whether it did.
+/// fold over itself and several rest points may land on (x, z). If the iteration from (x, z)
+/// fails there, it is restarted from a 9 × 9 grid of points over the square of half-side
+/// Σ Q_i A_i about (x, z) (where every solution lies, since |h| ≤ Σ Q_i A_i) and the highest
+/// of the rest points found is returned (the sheet seen from above); `converged` says whether
+/// any was found.
 pub fn find_rest_point(waves: &[Wave], x: f64, z: f64, t: f64) -> RestPoint {
     let amp: f64 = waves.iter().map(|w| w.amplitude).sum();
-    let tolerance = 1e-9 * (1.0 + x.abs().max(z.abs()) + amp);
+    let tolerance = 1e-11 * (1.0 + x.abs().max(z.abs()) + amp);
     let horizontal = waves
         .iter()
         .any(|w| w.effective_steepness() != 0.0 && w.amplitude != 0.0);
@@ -367,12 +371,48 @@ pub fn find_rest_point(waves: &[Wave], x: f64, z: f64, t: f64) -> RestPoint {
             converged: true,
         };
     }
+    let first = newton(waves, x, z, t, [x, z], tolerance);
+    if first.converged {
+        return first;
+    }
+    // A fold (K > 1): the solution lies within Σ Q_i A_i of (x, z); search that square from a
+    // grid of starts and keep the highest sheet found (the one seen from above).
+    let reach: f64 = waves
+        .iter()
+        .map(|w| w.effective_steepness() * w.amplitude)
+        .sum();
+    let mut best = first;
+    let mut best_height = f64::NEG_INFINITY;
+    let mut iterations = first.iterations;
+    const GRID: usize = 9;
+    for a in 0..GRID {
+        for b in 0..GRID {
+            let u = |i: usize| 2.0 * i as f64 / (GRID - 1) as f64 - 1.0;
+            let start = [x + reach * u(a), z + reach * u(b)];
+            let r = newton(waves, x, z, t, start, tolerance);
+            iterations += r.iterations;
+            if r.converged {
+                let h = sum_displacement(waves, r.rest[0], r.rest[1], t)[1];
+                if !best.converged || h > best_height {
+                    best = r;
+                    best_height = h;
+                }
+            } else if !best.converged && r.residual < best.residual {
+                best = r;
+            }
+        }
+    }
+    RestPoint { iterations, ..best }
+}
+
+/// Newton's method with step halving from `start` (see [`find_rest_point`]).
+fn newton(waves: &[Wave], x: f64, z: f64, t: f64, start: [f64; 2], tolerance: f64) -> RestPoint {
     let residual_at = |p: [f64; 2]| -> [f64; 2] {
         let d = sum_displacement(waves, p[0], p[1], t);
         [p[0] + d[0] - x, p[1] + d[2] - z]
     };
     let norm = |r: [f64; 2]| r[0].hypot(r[1]);
-    let mut p = [x, z];
+    let mut p = start;
     let mut r = residual_at(p);
     let mut rn = norm(r);
     let mut iterations = 0;
@@ -405,7 +445,7 @@ pub fn find_rest_point(waves: &[Wave], x: f64, z: f64, t: f64) -> RestPoint {
             step = [step[0] * 0.5, step[1] * 0.5];
         }
         if !accepted {
-            // Newton found no descent (a fold): take the plain fixed-point step.
+            // Newton found no descent: the plain fixed-point step.
             p = [p[0] - r[0], p[1] - r[1]];
             r = residual_at(p);
             rn = norm(r);
