@@ -161,10 +161,18 @@ fn a_bad_sea_ball_is_refused() {
         (vec!["ball.drag=-1"], "ball.drag"),
         (vec!["ball.velocity=[1, 0, 0]"], "ball.velocity"),
         (vec!["ball.water_density=0"], "ball.water_density"),
+        (
+            vec!["ball.mode=buoyant", "ball.drag=1000", "sim.dt=0.01"],
+            "sim.dt = 0.01: too large for this buoyant ball",
+        ),
     ];
     for (sets, want) in cases {
         let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-        let e = Scene::from_toml_with(base, &sets).unwrap_err().to_string();
+        // (the step-size check needs the whole scene: it is made when the simulator is built)
+        let e = Scene::from_toml_with(base, &sets)
+            .and_then(|s| deforma::waves::SeaSim::new(&s).map(|_| ()))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains(want), "{sets:?}: {e}");
     }
 }

@@ -66,6 +66,9 @@ impl SeaSim {
             }
             ball
         });
+        if let Some(b) = &ball {
+            check_buoyant_step(b, scene.sim.dt, scene.gravity)?;
+        }
         let mut sim = SeaSim {
             waves,
             map,
@@ -203,6 +206,34 @@ impl SeaSim {
             }),
         }
     }
+}
+
+/// The buoyant ball's explicit step must be stable: linearised, its heave is
+/// y'' = −ω² y − c y', and symplectic Euler with the drag at the start of the step is stable
+/// exactly while (ω dt)² + 2 c dt < 4. The worst case is ω² = ρ_w g π R² / m (the largest
+/// waterplane, at the equator) and c = drag ρ_w V / m (fully under).
+fn check_buoyant_step(b: &FloatingBall, dt: f64, gravity: [f64; 3]) -> Result<(), SceneError> {
+    if b.mode != BallMode::Buoyant {
+        return Ok(());
+    }
+    let g = gravity[1].abs();
+    let w2 = b.water_density * g * std::f64::consts::PI * b.radius * b.radius / b.mass;
+    let c = b.drag * b.water_density * b.volume() / b.mass;
+    let q = w2 * dt * dt + 2.0 * c * dt;
+    if q < 4.0 {
+        return Ok(());
+    }
+    let limit = (-c + (c * c + 4.0 * w2).sqrt()) / w2;
+    Err(SceneError::invalid(
+        "sim.dt",
+        dt,
+        &format!(
+            "too large for this buoyant ball: its step is stable only while (ω dt)² + 2 c dt < 4, \
+             with ω² = {w2:.4} /s² (heave) and c = {c:.4} /s (ball.drag = {} over the ball's \
+             density): here {q:.3}; use sim.dt < {limit:.3e}, or a smaller ball.drag",
+            b.drag
+        ),
+    ))
 }
 
 fn advance(b: &mut FloatingBall, waves: &[Wave], t0: f64, t1: f64, gravity: [f64; 3]) {
