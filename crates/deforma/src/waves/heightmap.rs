@@ -52,8 +52,10 @@ struct Plan {
     waves: Vec<Wave>,
     sep: Vec<Separable>,
     radial: Vec<Wave>,
-    /// `col[i * nsep + w]` = (sin, cos) of W D̂x x_i.
-    col: Vec<[f64; 2]>,
+    /// `col_sin[w * nx + i]`, `col_cos[w * nx + i]` = sin, cos of W D̂x x_i (wave-major, so
+    /// that the inner loop over points reads them contiguously).
+    col_sin: Vec<f64>,
+    col_cos: Vec<f64>,
     /// `row[k * nsep + w]` = (sin, cos) of W D̂z z_k + φ t.
     row: Vec<[f64; 2]>,
     built: bool,
@@ -165,14 +167,17 @@ impl HeightMap {
             sep_waves.push((wn * d[0], *w));
         }
         let ns = plan.sep.len();
-        plan.col.clear();
-        plan.col.resize(nx * ns, [0.0, 1.0]);
+        plan.col_sin.clear();
+        plan.col_sin.resize(nx * ns, 0.0);
+        plan.col_cos.clear();
+        plan.col_cos.resize(nx * ns, 1.0);
         let dx = self.size[0] / (nx - 1) as f64;
         for i in 0..nx {
             let x = -0.5 * self.size[0] + i as f64 * dx;
             for (w, (wdx, _)) in sep_waves.iter().enumerate() {
                 let (s, c) = (wdx * x).sin_cos();
-                plan.col[i * ns + w] = [s, c];
+                plan.col_sin[w * nx + i] = s;
+                plan.col_cos[w * nx + i] = c;
             }
         }
         plan.row.clear();
@@ -264,7 +269,12 @@ struct RowOut<'a> {
     qz: &'a mut [f64],
 }
 
-/// Fills row k (rest z) of the map; returns the row's lowest and highest height.
+/// Points per block of the row kernel: the accumulators of a block live on the stack.
+const BLOCK: usize = 64;
+
+/// Fills row k (rest z) of the map; returns the row's lowest and highest height. The row is
+/// done in blocks of [`BLOCK`] points; for each wave, the inner loop over the block's points
+/// is branch-free straight-line arithmetic on contiguous arrays, which the compiler vectorises.
 fn fill_row(
     plan: &Plan,
     k: usize,
@@ -275,59 +285,77 @@ fn fill_row(
     out: RowOut<'_>,
 ) -> (f64, f64) {
     let ns = plan.sep.len();
+    let nx = out.px.len();
     let row = &plan.row[k * ns..(k + 1) * ns];
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
-    for i in 0..out.px.len() {
-        let x = x0 + i as f64 * dx;
-        let col = &plan.col[i * ns..(i + 1) * ns];
-        let (mut ox, mut oy, mut oz) = (0.0, 0.0, 0.0);
-        let (mut gx, mut gz) = (0.0, 0.0);
-        let (mut jxx, mut jxz, mut jzz) = (0.0, 0.0, 0.0);
-        for ((c, a), b) in plan.sep.iter().zip(col).zip(row) {
-            // sin(α + β), cos(α + β)
-            let s = a[0] * b[1] + a[1] * b[0];
-            let co = a[1] * b[1] - a[0] * b[0];
-            oy += c.a * s;
-            ox += c.qa_dx * co;
-            oz += c.qa_dz * co;
-            gx += c.aw_dx * co;
-            gz += c.aw_dz * co;
-            jxx += c.qaw_xx * s;
-            jxz += c.qaw_xz * s;
-            jzz += c.qaw_zz * s;
-        }
-        for w in &plan.radial {
-            let (rx, rz) = (x - w.epicentre[0], z - w.epicentre[1]);
-            let r = rx.hypot(rz);
-            let wn = w.wavenumber();
-            let (s, co) = (wn * r + w.phase_rate() * t).sin_cos();
-            oy += w.amplitude * s;
-            if r > 0.0 {
-                let g = w.amplitude * wn * co / r;
-                gx += g * rx;
-                gz += g * rz;
+    let mut i0 = 0;
+    while i0 < nx {
+        let n = BLOCK.min(nx - i0);
+        // ox, oy, oz: displacement; gx, gz: height slopes; jxx, jxz, jzz: horizontal Jacobian.
+        let mut ox = [0.0f64; BLOCK];
+        let mut oy = [0.0f64; BLOCK];
+        let mut oz = [0.0f64; BLOCK];
+        let mut gx = [0.0f64; BLOCK];
+        let mut gz = [0.0f64; BLOCK];
+        let mut jxx = [0.0f64; BLOCK];
+        let mut jxz = [0.0f64; BLOCK];
+        let mut jzz = [0.0f64; BLOCK];
+        for (w, (c, b)) in plan.sep.iter().zip(row).enumerate() {
+            let cs = &plan.col_sin[w * nx + i0..w * nx + i0 + n];
+            let cc = &plan.col_cos[w * nx + i0..w * nx + i0 + n];
+            let (sb, cb) = (b[0], b[1]);
+            for j in 0..n {
+                // sin(α + β), cos(α + β)
+                let s = cs[j] * cb + cc[j] * sb;
+                let co = cc[j] * cb - cs[j] * sb;
+                oy[j] += c.a * s;
+                ox[j] += c.qa_dx * co;
+                oz[j] += c.qa_dz * co;
+                gx[j] += c.aw_dx * co;
+                gz[j] += c.aw_dz * co;
+                jxx[j] += c.qaw_xx * s;
+                jxz[j] += c.qaw_xz * s;
+                jzz[j] += c.qaw_zz * s;
             }
         }
-        out.px[i] = x + ox;
-        out.py[i] = oy;
-        out.pz[i] = z + oz;
-        lo = lo.min(oy);
-        hi = hi.max(oy);
-        // ∂P/∂x = (1 − jxx, gx, −jxz), ∂P/∂z = (−jxz, gz, 1 − jzz); n = ∂P/∂z × ∂P/∂x.
-        let nx_ = -gz * jxz - (1.0 - jzz) * gx;
-        let ny_ = (1.0 - jzz) * (1.0 - jxx) - jxz * jxz;
-        let nz_ = -jxz * gx - gz * (1.0 - jxx);
-        let l = (nx_ * nx_ + ny_ * ny_ + nz_ * nz_).sqrt();
-        if l > 0.0 {
-            out.qx[i] = nx_ / l;
-            out.qy[i] = ny_ / l;
-            out.qz[i] = nz_ / l;
-        } else {
-            out.qx[i] = 0.0;
-            out.qy[i] = 1.0;
-            out.qz[i] = 0.0;
+        for j in 0..n {
+            let x = x0 + (i0 + j) as f64 * dx;
+            for w in &plan.radial {
+                let (rx, rz) = (x - w.epicentre[0], z - w.epicentre[1]);
+                let r = rx.hypot(rz);
+                let wn = w.wavenumber();
+                let (s, co) = (wn * r + w.phase_rate() * t).sin_cos();
+                oy[j] += w.amplitude * s;
+                if r > 0.0 {
+                    let g = w.amplitude * wn * co / r;
+                    gx[j] += g * rx;
+                    gz[j] += g * rz;
+                }
+            }
+            let i = i0 + j;
+            out.px[i] = x + ox[j];
+            out.py[i] = oy[j];
+            out.pz[i] = z + oz[j];
+            lo = lo.min(oy[j]);
+            hi = hi.max(oy[j]);
+            // ∂P/∂x = (1 − jxx, gx, −jxz), ∂P/∂z = (−jxz, gz, 1 − jzz); n = ∂P/∂z × ∂P/∂x.
+            let (a, b, c) = (1.0 - jxx[j], jxz[j], 1.0 - jzz[j]);
+            let nx_ = -gz[j] * b - c * gx[j];
+            let ny_ = c * a - b * b;
+            let nz_ = -b * gx[j] - gz[j] * a;
+            let l = (nx_ * nx_ + ny_ * ny_ + nz_ * nz_).sqrt();
+            if l > 0.0 {
+                out.qx[i] = nx_ / l;
+                out.qy[i] = ny_ / l;
+                out.qz[i] = nz_ / l;
+            } else {
+                out.qx[i] = 0.0;
+                out.qy[i] = 1.0;
+                out.qz[i] = 0.0;
+            }
         }
+        i0 += n;
     }
     (lo, hi)
 }
