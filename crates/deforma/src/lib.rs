@@ -5,8 +5,11 @@
 //!
 //! - Part 1, the goal net: [`net::Net`] (a grid of particles, seven spring layouts, tearing),
 //!   [`contact::Contact`] (the ball's contact springs) and [`goal::GoalSim`], which steps both.
-//! - Part 2, the waves: [`waves`] (directional, radial and Gerstner waves on a height map, sea
-//!   presets, the floating beach ball).
+//! - Part 2, the waves: [`waves::Wave`] (directional, radial and Gerstner waves, SPEC.md's
+//!   formulas), [`waves::HeightMap`] (a grid displaced in place each step, with analytic
+//!   normals), [`waves::preset`] (the report's calm and rough seas, seeded),
+//!   [`waves::FloatingBall`] (the beach ball, kinematic or buoyant) and [`waves::SeaSim`], which
+//!   steps them; [`waves::find_rest_point`] is the height query under a Gerstner sea.
 //! - Scenes: [`scene::Scene`] reads, overrides and validates the TOML that describes a run.
 //!
 //! ```
@@ -32,6 +35,7 @@ pub mod waves;
 pub use error::{SceneError, SimError};
 pub use goal::GoalSim;
 pub use scene::Scene;
+pub use waves::SeaSim;
 
 /// Three arrays, one per axis (x, y, z): the layout of all particle data.
 pub type Vec3s = [Vec<f64>; 3];

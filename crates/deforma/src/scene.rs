@@ -539,7 +539,7 @@ pub const KEYS: &[(&str, &str)] = &[
         "none | corners | border | top | goal | [[i, j], ...] (default border)",
     ),
     ("ball.radius", "ball radius, units (default 50)"),
-    ("ball.mass", "ball mass (default 3); sea: or give ball.density"),
+    ("ball.mass", "ball mass (goal default 3); sea: or give ball.density (sea default: a tenth of the water's density)"),
     ("ball.velocity", "goal: initial velocity [x, y, z], units/s (default [0, 0, -500])"),
     ("ball.distance", "goal: ball centre to net plane, units (default 200)"),
     ("ball.mode", "sea: kinematic (rides the surface) | buoyant (gravity, Archimedes, drag) (default kinematic)"),

@@ -65,13 +65,13 @@ fn check_map(nx: usize, nz: usize) {
 
 #[test]
 fn small_map_serial_matches_the_formula() {
-    assert!(17 * 13 < PARALLEL_THRESHOLD);
+    const { assert!(17 * 13 < PARALLEL_THRESHOLD) };
     check_map(17, 13);
 }
 
 #[test]
 fn large_map_parallel_matches_the_formula() {
-    assert!(160 * 130 >= PARALLEL_THRESHOLD);
+    const { assert!(160 * 130 >= PARALLEL_THRESHOLD) };
     check_map(160, 130);
 }
 

@@ -285,10 +285,12 @@ pub fn sum_velocity(waves: &[Wave], x: f64, z: f64, t: f64) -> [f64; 3] {
 /// displacement. The displaced surface cannot loop over itself while K < 1 (see
 /// [`find_rest_point`]).
 pub fn steepness_sum(waves: &[Wave]) -> f64 {
+    // (+ 0.0: an empty sum of floats is −0.0)
     waves
         .iter()
         .map(|w| w.effective_steepness() * w.amplitude * w.wavenumber())
-        .sum()
+        .sum::<f64>()
+        + 0.0
 }
 
 /// ∂P/∂x and ∂P/∂z of the displaced point P at rest point (x, z), time t.
