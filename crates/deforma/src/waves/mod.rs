@@ -15,6 +15,25 @@
 //! travel towards −D̂ (and towards the epicentre of a radial wave); a negative speed reverses
 //! them.
 //!
+//! The beach ball ([`FloatingBall`], `[ball]` of a sea scene):
+//! - `mode = "kinematic"` (the report's): the ball rides one surface particle, the rest point
+//!   under its starting (x, z); its centre sits [`FloatingBall::float_offset`] above that
+//!   particle's displaced point (the radius less the draft at which the submerged cap carries
+//!   its weight), so it is carried by the surface's horizontal motion, and it rolls: about the
+//!   horizontal axis ŷ × Δ̂ perpendicular to its horizontal travel Δ, by |Δ| / radius.
+//! - `mode = "buoyant"`: gravity (the scene's `gravity`, which must point down −y), Archimedes'
+//!   force −ρ_w V_sub g with V_sub the exact spherical cap under the tangent plane of the surface
+//!   at the point under the centre, and drag −drag · ρ_w V_sub · (v − u) relative to the water's
+//!   own velocity u there; symplectic Euler, with the step size checked against its stability
+//!   limit when the simulator is built. On still water it settles at its density's draft. On
+//!   the report's preset seas the surface accelerates at several g (their speeds are not those
+//!   of real water waves, which keep A φ² = A g W < g), so a buoyant ball is tossed off the
+//!   crests: that is what the physics gives, and the reason the report's ball is kinematic.
+//!
+//! Units: the report's pixels read well as centimetres (a ball of radius 50 is a 1 m beach ball,
+//! `ball.water_density = 0.001` is 1000 kg/m³ in kg/cm³), hence the built-in sea scenes'
+//! `gravity = [0, -981, 0]`.
+//!
 //! ```
 //! use deforma::scene::Scene;
 //! use deforma::waves::SeaSim;
