@@ -2,8 +2,9 @@
 //! built-in scenes (the same TOML files as `scenes/`, embedded).
 //!
 //! A scene is data. It is parsed once, overridden key by key, validated once, and then built
-//! into a simulator with [`Scene::build`]. Every key carries its unit and its default in its doc
-//! comment; [`KEYS`] lists them all for help texts and user interfaces.
+//! into a simulator ([`crate::goal::GoalSim::new`] for a goal net,
+//! [`crate::waves::SeaSim::new`] for a sea). Every key carries its unit and its default in its
+//! doc comment; [`KEYS`] lists them all for help texts and user interfaces.
 
 use serde::{Deserialize, Serialize};
 
@@ -691,7 +692,11 @@ impl Scene {
             SceneKind::Goal => self.validate_goal(),
             SceneKind::Sea => {
                 self.sea.as_ref().expect("sea scene").validate()?;
-                crate::waves::validate_sea_ball(&self.ball_or_default(), self.ball.is_some(), self.gravity)
+                crate::waves::validate_sea_ball(
+                    &self.ball_or_default(),
+                    self.ball.is_some(),
+                    self.gravity,
+                )
             }
         }
     }
@@ -758,7 +763,11 @@ impl Scene {
             ));
         }
         if let Some(d) = b.drag {
-            return Err(SceneError::invalid("ball.drag", d, "only a sea scene's ball has a water drag"));
+            return Err(SceneError::invalid(
+                "ball.drag",
+                d,
+                "only a sea scene's ball has a water drag",
+            ));
         }
         positive("ball.mass", b.goal_mass())?;
         finite_vec("ball.velocity", &b.velocity)?;
