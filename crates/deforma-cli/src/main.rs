@@ -1,9 +1,11 @@
 //! `deforma`: run, inspect, study, benchmark and export the deforma simulations.
 
 mod bench;
+mod obj;
 mod output;
 mod plot;
 mod run;
+mod sea;
 mod study;
 mod view;
 
