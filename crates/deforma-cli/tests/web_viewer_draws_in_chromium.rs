@@ -162,7 +162,15 @@ fn web_viewer_draws_in_chromium() {
     // A net of 100 × 100 = 10 000 particles is past the library's parallel threshold (8192):
     // its steps go through rayon, which on wasm32 without threads runs on the page's thread.
     let big_url = format!("{url}?scene=goal&set=net.nodes%3D%5B100%2C100%5D");
-    let big = status(&tmp.join("profile-big"), &big_url);
+    // Under load a headless page may draw only its first frame (no time elapsed, no step)
+    // within the virtual-time budget: try a few times.
+    let mut big = serde_json::Value::Null;
+    for k in 0..3 {
+        big = status(&tmp.join(format!("profile-big-{k}")), &big_url);
+        if big["steps"].as_u64().unwrap_or(0) > 0 {
+            break;
+        }
+    }
     assert_eq!(big["springs_live"].as_u64(), Some(2 * 99 * 100), "{big}");
     assert!(big["steps"].as_u64().unwrap() > 0, "no steps taken: {big}");
     assert_eq!(big["error"], "", "{big}");

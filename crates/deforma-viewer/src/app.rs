@@ -36,7 +36,18 @@ fn home_view(scene: &Scene) -> (Vec3, Vec3, f32) {
             let far = (pos - target).magnitude() * 20.0;
             (pos, target, far)
         }
-        SceneKind::Sea => (vec3(0.0, 600.0, 1200.0), vec3(0.0, 0.0, 0.0), 50000.0),
+        SceneKind::Sea => {
+            let size = scene
+                .sea
+                .as_ref()
+                .map(|c| c.size)
+                .unwrap_or([4000.0, 4000.0]);
+            let ball = scene.ball.as_ref().map(|b| (b.position, b.radius));
+            let (pos, target) =
+                draw::sea_view(size, ball.map(|b| b.0), ball.map(|b| b.1).unwrap_or(50.0));
+            let far = (size[0].max(size[1]) as f32 * 4.0).max((pos - target).magnitude() * 20.0);
+            (pos, target, far)
+        }
     }
 }
 
@@ -56,6 +67,9 @@ struct App {
     springs: Gm<InstancedMesh, PhysicalMaterial>,
     pins: Gm<InstancedMesh, PhysicalMaterial>,
     ball: Gm<Mesh, PhysicalMaterial>,
+    sea: Option<(Gm<Mesh, PhysicalMaterial>, usize)>,
+    beach: Gm<Mesh, PhysicalMaterial>,
+    ctx: Context,
     ambient: AmbientLight,
     sun: DirectionalLight,
     fill: DirectionalLight,
@@ -92,6 +106,10 @@ impl App {
             Mesh::new(ctx, &CpuMesh::sphere(32)),
             material(draw::BALL_COLOUR, 0.45),
         );
+        let beach = Gm::new(
+            Mesh::new(ctx, &draw::beach_ball_mesh()),
+            material(Srgba::WHITE, 0.5),
+        );
         let mut app = App {
             edit: opts.scene.clone(),
             running: opts.scene.clone(),
@@ -101,6 +119,7 @@ impl App {
             pacer: Pacer::default(),
             panel: PanelState {
                 speed: 1.0,
+                follow: true,
                 files: opts.files,
                 save_path: format!("{}-edited.toml", opts.scene.name),
                 ..Default::default()
@@ -112,6 +131,9 @@ impl App {
             springs,
             pins,
             ball,
+            sea: None,
+            beach,
+            ctx: ctx.clone(),
             ambient: AmbientLight::new(ctx, 0.35, Srgba::WHITE),
             sun: DirectionalLight::new(ctx, 2.2, Srgba::WHITE, vec3(-0.4, -0.8, -0.6)),
             fill: DirectionalLight::new(
@@ -280,6 +302,49 @@ impl App {
                     .geometry
                     .set_transformation(draw::ball_transform(g));
             }
+            Sim::Sea(s) => {
+                let n = s.map.pos[0].len();
+                match &mut self.sea {
+                    Some((gm, len)) if *len == n => {
+                        // three-d 0.19's `Mesh::set_positions` (and normals, colours) compare
+                        // the data with the index count, so they refuse an indexed mesh: fill
+                        // the vertex buffers directly. (The bounding box stays the first
+                        // frame's, which spans the map; it is only used for culling.)
+                        #[allow(deprecated)]
+                        {
+                            let g = &mut gm.geometry;
+                            g.positions_mut().fill(&draw::sea_positions(&s.map));
+                            if let Some(b) = g.normals_mut() {
+                                b.fill(&draw::sea_normals(&s.map));
+                            }
+                            if let Some(b) = g.colors_mut() {
+                                b.fill(&draw::sea_colours(&s.map, s.height_min, s.height_max));
+                            }
+                        }
+                    }
+                    _ => {
+                        let m = PhysicalMaterial::new_opaque(
+                            &self.ctx,
+                            &CpuMaterial {
+                                albedo: Srgba::WHITE,
+                                roughness: 0.35,
+                                metallic: 0.0,
+                                ..Default::default()
+                            },
+                        );
+                        let mesh = Mesh::new(
+                            &self.ctx,
+                            &draw::sea_mesh(&s.map, s.height_min, s.height_max),
+                        );
+                        self.sea = Some((Gm::new(mesh, m), n));
+                    }
+                }
+                if let Some(b) = &s.ball {
+                    self.beach
+                        .geometry
+                        .set_transformation(draw::beach_ball_transform(b));
+                }
+            }
         }
     }
 
@@ -301,6 +366,14 @@ impl App {
                 screen.render(&self.camera, &self.springs, &lights);
                 screen.render(&self.camera, &self.pins, &lights);
                 screen.render(&self.camera, &self.ball, &lights);
+            }
+            Sim::Sea(s) => {
+                if let Some((gm, _)) = &self.sea {
+                    screen.render(&self.camera, gm, &lights);
+                }
+                if s.ball.is_some() {
+                    screen.render(&self.camera, &self.beach, &lights);
+                }
             }
         }
     }
@@ -328,6 +401,7 @@ impl App {
 
     /// Where the ball and some net nodes are on screen, in image pixels (x right, y down):
     /// printed in screenshot mode so tests can check the picture at those places.
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     fn projections(&self, height: u32) -> String {
         let to_img = |p: Vec3| {
             let px = self.camera.pixel_at_position(p);
@@ -368,6 +442,36 @@ impl App {
                     mids.join(",")
                 )
             }
+            Sim::Sea(s) => {
+                let (mut bx, mut by, mut r) = (-1.0, -1.0, 0.0);
+                if let Some(b) = &s.ball {
+                    let c = vec3(
+                        b.position[0] as f32,
+                        b.position[1] as f32,
+                        b.position[2] as f32,
+                    );
+                    (bx, by) = to_img(c);
+                    let side = self.camera.right_direction().normalize() * b.radius as f32;
+                    let (ex, ey) = to_img(c + side);
+                    r = ((ex - bx).powi(2) + (ey - by).powi(2)).sqrt();
+                }
+                let p = &s.map.pos;
+                let step = (p[0].len() / 2000).max(1);
+                let pts: Vec<String> = (0..p[0].len())
+                    .step_by(step)
+                    .map(|i| {
+                        let (x, y) = to_img(vec3(p[0][i] as f32, p[1][i] as f32, p[2][i] as f32));
+                        format!("[{x:.1},{y:.1}]")
+                    })
+                    .collect();
+                format!(
+                    "{{\"kind\":\"sea\",\"frame\":{},\"time\":{},\"panel_px\":{},\"ball\":[{bx:.1},{by:.1}],\"ball_radius_px\":{r:.1},\"surface_points\":[{}]}}",
+                    self.frame,
+                    s.time,
+                    self.panel_px,
+                    pts.join(",")
+                )
+            }
         }
     }
 }
@@ -404,8 +508,8 @@ pub fn run(opts: Options) -> Result<(), String> {
     let mut gui = three_d::GUI::new(&ctx);
     let mut app = App::new(&ctx, &opts, sim, window.viewport());
     let screenshot = opts.screenshot.clone();
+    #[cfg(not(target_arch = "wasm32"))]
     let frames = opts.frames.max(1);
-    let mut fps_t = crate::clock::now_ms();
     window.render_loop(move |mut input| {
         app.frame += 1;
         // 1. The panel (it takes the pointer and keyboard events it uses).
@@ -437,9 +541,10 @@ pub fn run(opts: Options) -> Result<(), String> {
                                 &mut actions,
                             );
                             ui.separator();
-                            if app.edit.kind() == SceneKind::Goal {
-                                edited |= panel::goal_keys(ui, &mut app.edit);
-                            }
+                            edited |= match app.edit.kind() {
+                                SceneKind::Goal => panel::goal_keys(ui, &mut app.edit),
+                                SceneKind::Sea => panel::sea_keys(ui, &mut app.edit),
+                            };
                             edited |= panel::sim_keys(ui, &mut app.edit);
                         });
                     });
@@ -463,6 +568,19 @@ pub fn run(opts: Options) -> Result<(), String> {
                 Err(e) => app.panel.message = Some((format!("not applied: {e}"), true)),
             }
         }
+        // The camera follows the beach ball.
+        if let (true, Sim::Sea(s)) = (app.panel.follow, &app.sim) {
+            if let Some(b) = &s.ball {
+                let c = vec3(
+                    b.position[0] as f32,
+                    b.position[1] as f32,
+                    b.position[2] as f32,
+                );
+                let d = c - app.orbit.target;
+                app.camera.translate(d);
+                app.orbit.target = c;
+            }
+        }
         // 3. Step: in screenshot mode a fixed 1/60 s per frame, else the wall clock.
         let elapsed = if screenshot.is_some() {
             1000.0 / 60.0
@@ -483,9 +601,7 @@ pub fn run(opts: Options) -> Result<(), String> {
             app.figures.steps_last_frame = 0;
             app.figures.realtime = 0.0;
         }
-        let now = crate::clock::now_ms();
-        let inst = 1000.0 / (now - fps_t).max(1e-3);
-        fps_t = now;
+        let inst = 1000.0 / input.elapsed_time.max(1e-3);
         app.figures.fps = if app.figures.fps == 0.0 {
             inst
         } else {
@@ -499,10 +615,11 @@ pub fn run(opts: Options) -> Result<(), String> {
         app.draw(&screen);
         screen.write(|| gui.render()).ok();
         #[cfg(target_arch = "wasm32")]
-        if app.frame % 30 == 1 {
+        if app.frame <= 60 || app.frame % 30 == 0 {
             crate::web::report_status(&app.status_json(input.viewport));
         }
         // 5. Screenshot.
+        #[cfg(not(target_arch = "wasm32"))]
         if let Some(path) = &screenshot {
             if app.frame >= frames {
                 let v = input.viewport;

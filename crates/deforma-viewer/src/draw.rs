@@ -137,3 +137,107 @@ pub fn camera(viewport: Viewport, pos: Vec3, target: Vec3, far: f32) -> Camera {
         far,
     )
 }
+
+/// The stripes of the beach ball, around its body y axis.
+const STRIPES: [Srgba; 6] = [
+    Srgba::new(235, 40, 40, 255),
+    Srgba::new(245, 245, 245, 255),
+    Srgba::new(40, 90, 230, 255),
+    Srgba::new(250, 210, 30, 255),
+    Srgba::new(245, 245, 245, 255),
+    Srgba::new(40, 180, 70, 255),
+];
+
+/// A unit sphere painted as a beach ball: six coloured gores about the body y axis, so that
+/// its spin shows.
+pub fn beach_ball_mesh() -> CpuMesh {
+    let mut m = CpuMesh::sphere(32);
+    let colors = m
+        .positions
+        .to_f32()
+        .iter()
+        .map(|p| {
+            let a = p.z.atan2(p.x) + std::f32::consts::PI;
+            let k = ((a / (2.0 * std::f32::consts::PI) * 6.0) as usize).min(5);
+            if p.y.abs() > 0.93 {
+                Srgba::new(245, 245, 245, 255)
+            } else {
+                STRIPES[k]
+            }
+        })
+        .collect();
+    m.colors = Some(colors);
+    m
+}
+
+/// The beach ball's transformation: placed, turned by its quaternion `[w, x, y, z]`, scaled.
+pub fn beach_ball_transform(b: &deforma::waves::FloatingBall) -> Mat4 {
+    let [w, x, y, z] = b.rotation;
+    let q = Quat::new(w as f32, x as f32, y as f32, z as f32);
+    let c = b.position;
+    Mat4::from_translation(vec3(c[0] as f32, c[1] as f32, c[2] as f32))
+        * Mat4::from(q)
+        * Mat4::from_scale(b.radius as f32)
+}
+
+/// The sea's height map as a mesh (positions, normals, triangles).
+pub fn sea_mesh(map: &deforma::waves::HeightMap, lo: f64, hi: f64) -> CpuMesh {
+    let indices: Vec<u32> = map.triangles().flat_map(|t| t.map(|i| i as u32)).collect();
+    CpuMesh {
+        positions: Positions::F32(sea_positions(map)),
+        normals: Some(sea_normals(map)),
+        colors: Some(sea_srgb(map, lo, hi)),
+        indices: Indices::U32(indices),
+        ..Default::default()
+    }
+}
+
+/// The map's displaced positions.
+pub fn sea_positions(map: &deforma::waves::HeightMap) -> Vec<Vec3> {
+    let p = &map.pos;
+    (0..p[0].len())
+        .map(|i| vec3(p[0][i] as f32, p[1][i] as f32, p[2][i] as f32))
+        .collect()
+}
+
+/// The map's normals.
+pub fn sea_normals(map: &deforma::waves::HeightMap) -> Vec<Vec3> {
+    let n = &map.normal;
+    (0..n[0].len())
+        .map(|i| vec3(n[0][i] as f32, n[1][i] as f32, n[2][i] as f32))
+        .collect()
+}
+
+/// Where the camera looks from and at for a sea: at the beach ball (or the centre), from above
+/// and in front, far enough to see a few wavelengths (at most the whole map).
+pub fn sea_view(size: [f64; 2], ball: Option<[f64; 3]>, radius: f64) -> (Vec3, Vec3) {
+    let target = ball
+        .map(|c| vec3(c[0] as f32, c[1] as f32, c[2] as f32))
+        .unwrap_or(vec3(0.0, 0.0, 0.0));
+    let s = (size[0].max(size[1]) as f32 * 0.3).min((radius as f32 * 30.0).max(1500.0));
+    (target + vec3(0.3 * s, 0.75 * s, 1.0 * s), target)
+}
+
+/// Vertex colours of the sea by height, from deep blue in the troughs to pale blue-green at
+/// the crests, over the height range `[lo, hi]`.
+pub fn sea_srgb(map: &deforma::waves::HeightMap, lo: f64, hi: f64) -> Vec<Srgba> {
+    let deep = [12.0, 60.0, 120.0];
+    let crest = [130.0, 200.0, 215.0];
+    let span = (hi - lo).max(1e-9);
+    map.pos[1]
+        .iter()
+        .map(|&y| {
+            let t = ((y - lo) / span).clamp(0.0, 1.0).powf(1.5);
+            let c = |k: usize| (deep[k] + (crest[k] - deep[k]) * t) as u8;
+            Srgba::new(c(0), c(1), c(2), 255)
+        })
+        .collect()
+}
+
+/// [`sea_srgb`] in linear RGB, as three-d's vertex buffers hold colours.
+pub fn sea_colours(map: &deforma::waves::HeightMap, lo: f64, hi: f64) -> Vec<Vec4> {
+    sea_srgb(map, lo, hi)
+        .iter()
+        .map(Srgba::to_linear_srgb)
+        .collect()
+}

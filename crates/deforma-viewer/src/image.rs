@@ -1,8 +1,5 @@
 //! Writing frames read back from the frame buffer: binary PPM (trivial to read back in tests)
-//! and PNG (zlib with stored blocks: large, but needs no compression crate).
-
-use std::io::Write;
-use std::path::Path;
+//! and PNG.
 
 /// An RGB image, rows top-down.
 #[derive(Debug, Clone, PartialEq)]
@@ -63,41 +60,24 @@ impl Rgb {
         })
     }
 
-    /// The PNG encoding (8-bit RGB, no filtering, stored deflate blocks).
-    pub fn to_png(&self) -> Vec<u8> {
-        let mut raw = Vec::with_capacity((self.width * 3 + 1) * self.height);
-        for row in self.data.chunks(self.width * 3) {
-            raw.push(0);
-            raw.extend_from_slice(row);
-        }
-        let mut z = vec![0x78, 0x01];
-        let mut chunks = raw.chunks(65535).peekable();
-        while let Some(c) = chunks.next() {
-            z.push(u8::from(chunks.peek().is_none()));
-            let n = c.len() as u16;
-            z.extend_from_slice(&n.to_le_bytes());
-            z.extend_from_slice(&(!n).to_le_bytes());
-            z.extend_from_slice(c);
-        }
-        if raw.is_empty() {
-            z.extend_from_slice(&[1, 0, 0, 0xff, 0xff]);
-        }
-        z.extend_from_slice(&adler32(&raw).to_be_bytes());
-        let mut out = vec![0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n'];
-        let mut ihdr = Vec::new();
-        ihdr.extend_from_slice(&(self.width as u32).to_be_bytes());
-        ihdr.extend_from_slice(&(self.height as u32).to_be_bytes());
-        ihdr.extend_from_slice(&[8, 2, 0, 0, 0]);
-        chunk(&mut out, b"IHDR", &ihdr);
-        chunk(&mut out, b"IDAT", &z);
-        chunk(&mut out, b"IEND", &[]);
-        out
+    /// The PNG encoding (8-bit RGB).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn to_png(&self) -> Result<Vec<u8>, String> {
+        let mut out = Vec::new();
+        let mut enc = png::Encoder::new(&mut out, self.width as u32, self.height as u32);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut w = enc.write_header().map_err(|e| e.to_string())?;
+        w.write_image_data(&self.data).map_err(|e| e.to_string())?;
+        w.finish().map_err(|e| e.to_string())?;
+        Ok(out)
     }
 
     /// Writes PNG or PPM, by the path's extension, whole or not at all.
-    pub fn save(&self, path: &Path) -> Result<(), String> {
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn save(&self, path: &std::path::Path) -> Result<(), String> {
         let bytes = match path.extension().and_then(|e| e.to_str()) {
-            Some("png") => self.to_png(),
+            Some("png") => self.to_png()?,
             Some("ppm") => self.to_ppm(),
             _ => {
                 return Err(format!(
@@ -107,6 +87,7 @@ impl Rgb {
             }
         };
         let tmp = path.with_extension("partial");
+        use std::io::Write;
         let write = || -> std::io::Result<()> {
             let mut f = std::fs::File::create(&tmp)?;
             f.write_all(&bytes)?;
@@ -118,43 +99,6 @@ impl Rgb {
             format!("cannot write {}: {e}", path.display())
         })
     }
-}
-
-fn chunk(out: &mut Vec<u8>, kind: &[u8; 4], data: &[u8]) {
-    out.extend_from_slice(&(data.len() as u32).to_be_bytes());
-    let start = out.len();
-    out.extend_from_slice(kind);
-    out.extend_from_slice(data);
-    let crc = crc32(&out[start..]);
-    out.extend_from_slice(&crc.to_be_bytes());
-}
-
-fn crc32(bytes: &[u8]) -> u32 {
-    let mut c = 0xffff_ffffu32;
-    for &b in bytes {
-        c ^= b as u32;
-        for _ in 0..8 {
-            c = if c & 1 != 0 {
-                0xedb8_8320 ^ (c >> 1)
-            } else {
-                c >> 1
-            };
-        }
-    }
-    !c
-}
-
-fn adler32(bytes: &[u8]) -> u32 {
-    let (mut a, mut b) = (1u32, 0u32);
-    for chunk in bytes.chunks(5552) {
-        for &x in chunk {
-            a += x as u32;
-            b += a;
-        }
-        a %= 65521;
-        b %= 65521;
-    }
-    (b << 16) | a
 }
 
 #[cfg(test)]
@@ -170,12 +114,5 @@ mod tests {
         };
         assert_eq!(Rgb::from_ppm(&img.to_ppm()).unwrap(), img);
         assert_eq!(img.pixel(2, 1), [15, 16, 17]);
-    }
-
-    #[test]
-    fn checksums_match_known_values() {
-        // Reference values of the zlib/PNG specifications' checksums.
-        assert_eq!(crc32(b"IEND"), 0xae42_6082);
-        assert_eq!(adler32(b"Wikipedia"), 0x11e6_0398);
     }
 }

@@ -39,15 +39,60 @@ pub fn load_scene(spec: &str, set: &[String]) -> Result<(Scene, String), String>
     }
 }
 
-/// The browser entry point: opens the viewer on the canvas of the page, on the `goal` scene or
-/// the one named by the page's `?scene=NAME`.
+/// Reads a page query (`?scene=goal&set=net.layout%3Dshear`): the built-in scene name (default
+/// `goal`) and the `set=KEY=VALUE` overrides, percent-decoded.
+pub fn parse_query(query: &str) -> (String, Vec<String>) {
+    let mut scene = "goal".to_string();
+    let mut set = Vec::new();
+    for kv in query.trim_start_matches('?').split('&') {
+        let Some(v) = percent_decode(&kv.replace('+', " ")) else {
+            continue;
+        };
+        if let Some(name) = v.strip_prefix("scene=") {
+            scene = name.to_string();
+        } else if let Some(o) = v.strip_prefix("set=") {
+            set.push(o.to_string());
+        }
+    }
+    (scene, set)
+}
+
+fn percent_decode(s: &str) -> Option<String> {
+    let b = s.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b'%' {
+            let h = std::str::from_utf8(b.get(i + 1..i + 3)?).ok()?;
+            out.push(u8::from_str_radix(h, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(b[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).ok()
+}
+
+/// The browser entry point: opens the viewer on the canvas of the page, on the built-in scene
+/// and overrides of the page's query (`?scene=NAME&set=KEY=VALUE`), else `goal`.
 #[cfg(target_arch = "wasm32")]
 #[wasm_bindgen::prelude::wasm_bindgen(start)]
 pub fn web_main() {
-    let name = web_scene_name().unwrap_or_else(|| "goal".to_string());
-    let (scene, label) = load_scene(&name, &[])
-        .or_else(|_| load_scene("goal", &[]))
-        .expect("the goal scene is built in");
+    let (name, set) = parse_query(&web::location_search());
+    let loaded = Scene::builtin_text(&name)
+        .map_err(|e| e.to_string())
+        .and_then(|t| Scene::from_toml_with(t, &set).map_err(|e| e.to_string()));
+    let (scene, label) = match loaded {
+        Ok(s) => (s, name),
+        Err(e) => {
+            web::report_error(&format!("{e}; showing the goal scene"));
+            (
+                Scene::builtin("goal").expect("the goal scene is built in"),
+                "goal".to_string(),
+            )
+        }
+    };
     let opts = Options {
         scene,
         scene_label: label,
@@ -59,14 +104,6 @@ pub fn web_main() {
     if let Err(e) = run(opts) {
         web::report_error(&e);
     }
-}
-
-#[cfg(target_arch = "wasm32")]
-fn web_scene_name() -> Option<String> {
-    let q = web::location_search();
-    q.trim_start_matches('?')
-        .split('&')
-        .find_map(|kv| kv.strip_prefix("scene=").map(str::to_string))
 }
 
 /// What the page's script provides to the wasm module.

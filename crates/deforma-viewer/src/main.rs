@@ -25,7 +25,13 @@ fn parse(args: &[String]) -> Result<deforma_viewer::Options, String> {
         };
         match a.as_str() {
             "--set" => set.push(value("--set")?),
-            "--screenshot" => screenshot = Some(std::path::PathBuf::from(value("--screenshot")?)),
+            "--screenshot" => {
+                let v = value("--screenshot")?;
+                if !(v.ends_with(".png") || v.ends_with(".ppm")) {
+                    return Err(format!("--screenshot {v}: must end in .png or .ppm"));
+                }
+                screenshot = Some(std::path::PathBuf::from(v));
+            }
             "--frames" => {
                 let v = value("--frames")?;
                 frames = v

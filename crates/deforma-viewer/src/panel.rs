@@ -4,8 +4,9 @@
 use std::ops::RangeInclusive;
 
 use deforma::scene::{
-    ContactMode, DampingMode, Integrator, Layout, Pinned, Scene, SceneKind, Substeps,
+    BallMode, ContactMode, DampingMode, Integrator, Layout, Pinned, Scene, SceneKind, Substeps,
 };
+use deforma::waves::{Preset, WaveKind, WaveSpec};
 use three_d::egui::{self, Color32, RichText, SliderClamping};
 
 use crate::sim::Figures;
@@ -53,6 +54,8 @@ pub struct PanelState {
     pub files: bool,
     /// The edited scene's TOML, shown on request.
     pub show_toml: bool,
+    /// Whether the camera follows the beach ball.
+    pub follow: bool,
 }
 
 fn slider(
@@ -161,6 +164,9 @@ pub fn controls(ui: &mut egui::Ui, st: &mut PanelState, kind: SceneKind, a: &mut
             a.reset_camera = true;
         }
     });
+    if kind == SceneKind::Sea {
+        ui.checkbox(&mut st.follow, "camera follows the ball");
+    }
     ui.add(
         egui::Slider::new(&mut st.speed, 0.01..=2.0)
             .logarithmic(true)
@@ -423,7 +429,11 @@ pub fn sim_keys(ui: &mut egui::Ui, s: &mut Scene) -> bool {
     egui::CollapsingHeader::new("Time stepping")
         .default_open(true)
         .show(ui, |ui| {
-            ch |= slider(ui, "dt (s)", &mut s.sim.dt, 1e-5..=0.02, true, false);
+            ch |= slider(ui, "dt (s)", &mut s.sim.dt, 1e-5..=0.02, true, true);
+            if s.kind() == SceneKind::Sea {
+                ch |= vec3_row(ui, "gravity (buoyant ball)", &mut s.gravity, 1.0, false);
+                return;
+            }
             ch |= combo(
                 ui,
                 "integrator",
@@ -467,12 +477,25 @@ pub fn figures(ui: &mut egui::Ui, f: &Figures, kind: SceneKind) {
             format!("{:.3} ms × {}/frame", f.step_ms, f.steps_last_frame),
         );
         row("speed", format!("{:.2} × real time", f.realtime));
-        if kind == SceneKind::Goal {
-            row(
-                "springs",
-                format!("{} live, {} broken", f.springs_live, f.springs_broken),
-            );
-            row("contacts", format!("{}", f.contacts));
+        match kind {
+            SceneKind::Goal => {
+                row(
+                    "springs",
+                    format!("{} live, {} broken", f.springs_live, f.springs_broken),
+                );
+                row("contacts", format!("{}", f.contacts));
+            }
+            SceneKind::Sea => {
+                row("waves", format!("{}", f.waves));
+                row(
+                    "surface",
+                    format!("{:.1} … {:.1}", f.height_range[0], f.height_range[1]),
+                );
+                row(
+                    "ball height",
+                    format!("{:.2} (gap {:.1e})", f.ball_height, f.surface_gap),
+                );
+            }
         }
         row("kinetic energy", format!("{:.4e}", f.kinetic));
     });
@@ -482,14 +505,11 @@ pub fn figures(ui: &mut egui::Ui, f: &Figures, kind: SceneKind) {
         &f.kinetic_history,
         Color32::from_rgb(255, 190, 60),
     );
-    if kind == SceneKind::Goal {
-        plot(
-            ui,
-            "contacts",
-            &f.contact_history,
-            Color32::from_rgb(110, 200, 255),
-        );
-    }
+    let (label, data) = match kind {
+        SceneKind::Goal => ("contacts", &f.contact_history),
+        SceneKind::Sea => ("ball height", &f.height_history),
+    };
+    plot(ui, label, data, Color32::from_rgb(110, 200, 255));
     if let Some(e) = &f.error {
         ui.colored_label(Color32::from_rgb(255, 110, 100), format!("stopped: {e}"));
     }
@@ -536,4 +556,249 @@ pub fn plot(ui: &mut egui::Ui, label: &str, data: &[(f64, f64)], colour: Color32
         egui::FontId::proportional(11.0),
         Color32::GRAY,
     );
+}
+
+fn wave_kind_name(k: WaveKind) -> &'static str {
+    k.name()
+}
+
+/// A new wave of a kind, with parameters that show on a default sea.
+pub fn new_wave(kind: WaveKind) -> WaveSpec {
+    let mut w = WaveSpec {
+        kind,
+        amplitude: 30.0,
+        wavelength: 800.0,
+        speed: 300.0,
+        direction: None,
+        epicentre: None,
+        steepness: None,
+    };
+    fit_wave_kind(&mut w);
+    w
+}
+
+/// Gives a wave the keys its kind needs, and drops the ones it may not have.
+fn fit_wave_kind(w: &mut WaveSpec) {
+    match w.kind {
+        WaveKind::Directional => {
+            w.direction = w.direction.or(Some([1.0, 0.0]));
+            w.epicentre = None;
+            w.steepness = None;
+        }
+        WaveKind::Radial => {
+            w.epicentre = w.epicentre.or(Some([0.0, 0.0]));
+            w.direction = None;
+            w.steepness = None;
+        }
+        WaveKind::Gerstner => {
+            w.direction = w.direction.or(Some([1.0, 0.0]));
+            w.epicentre = None;
+            w.steepness = w.steepness.or(Some(0.5));
+        }
+    }
+}
+
+fn pair_row(ui: &mut egui::Ui, label: &str, v: &mut [f64; 2], speed: f64) -> bool {
+    let mut changed = false;
+    ui.horizontal(|ui| {
+        for c in v.iter_mut() {
+            changed |= drag(ui, c, speed);
+        }
+        ui.label(label);
+    });
+    changed
+}
+
+/// The sea scene's keys: the map, the preset, the wave list, the beach ball. Returns whether
+/// anything changed.
+pub fn sea_keys(ui: &mut egui::Ui, s: &mut Scene) -> bool {
+    let mut ch = false;
+    let Some(mut sea) = s.sea.clone() else {
+        return false;
+    };
+    egui::CollapsingHeader::new("Sea")
+        .default_open(true)
+        .show(ui, |ui| {
+            ui.horizontal(|ui| {
+                for c in sea.size.iter_mut() {
+                    ch |= drag(ui, c, 10.0);
+                }
+                ui.label(format!("size [x, z]{ON_RESET}"));
+            });
+            ui.horizontal(|ui| {
+                for c in sea.resolution.iter_mut() {
+                    ch |= ui.add(egui::DragValue::new(c).range(2..=1024)).changed();
+                }
+                ui.label(format!("resolution [nx, nz]{ON_RESET}"));
+            });
+        });
+    egui::CollapsingHeader::new("Preset")
+        .default_open(true)
+        .show(ui, |ui| {
+            let before = sea.preset;
+            egui::ComboBox::from_label("preset")
+                .selected_text(sea.preset.map(Preset::name).unwrap_or("none"))
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut sea.preset, None, "none");
+                    ui.selectable_value(&mut sea.preset, Some(Preset::Calm), "calm");
+                    ui.selectable_value(&mut sea.preset, Some(Preset::Rough), "rough");
+                });
+            ch |= sea.preset != before;
+            if sea.preset.is_some() {
+                let p = sea.preset_params();
+                let mut count = p.count;
+                if ui
+                    .add(egui::DragValue::new(&mut count).range(1..=1024))
+                    .on_hover_text("sea.count")
+                    .changed()
+                {
+                    sea.count = Some(count);
+                    ch = true;
+                }
+                let mut seed = p.seed;
+                ui.horizontal(|ui| {
+                    if ui.add(egui::DragValue::new(&mut seed)).changed() {
+                        sea.seed = Some(seed);
+                        ch = true;
+                    }
+                    ui.label("seed");
+                    if ui.button("new seed").clicked() {
+                        sea.seed = Some(
+                            seed.wrapping_mul(6364136223846793005)
+                                .wrapping_add(1442695040888963407)
+                                >> 16,
+                        );
+                        ch = true;
+                    }
+                });
+                let mut kind = p.kind;
+                if combo(ui, "kind", &mut kind, &WaveKind::ALL, wave_kind_name, false) {
+                    sea.kind = Some(kind);
+                    ch = true;
+                }
+                let mut st = p.steepness;
+                if slider(ui, "steepness", &mut st, 0.0..=1.0, false, false) {
+                    sea.steepness = Some(st);
+                    ch = true;
+                }
+                let mut d = p.direction;
+                if pair_row(ui, "direction [x, z]", &mut d, 0.01) {
+                    sea.direction = Some(d);
+                    ch = true;
+                }
+                let mut spread = p.spread;
+                if slider(ui, "spread (°)", &mut spread, 0.0..=180.0, false, false) {
+                    sea.spread = Some(spread);
+                    ch = true;
+                }
+            }
+        });
+    egui::CollapsingHeader::new(format!("Waves ({})", sea.waves.len()))
+        .default_open(true)
+        .show(ui, |ui| {
+            let mut remove = None;
+            for (i, w) in sea.waves.iter_mut().enumerate() {
+                ui.push_id(i, |ui| {
+                    ui.horizontal(|ui| {
+                        ui.label(format!("wave {i}"));
+                        let before = w.kind;
+                        egui::ComboBox::from_id_salt("kind")
+                            .selected_text(w.kind.name())
+                            .show_ui(ui, |ui| {
+                                for k in WaveKind::ALL {
+                                    ui.selectable_value(&mut w.kind, k, k.name());
+                                }
+                            });
+                        if w.kind != before {
+                            fit_wave_kind(w);
+                            ch = true;
+                        }
+                        if ui.button("remove").clicked() {
+                            remove = Some(i);
+                        }
+                    });
+                    ch |= slider(ui, "amplitude", &mut w.amplitude, 0.0..=500.0, false, false);
+                    ch |= slider(
+                        ui,
+                        "wavelength",
+                        &mut w.wavelength,
+                        1.0..=20000.0,
+                        true,
+                        false,
+                    );
+                    ch |= slider(ui, "speed", &mut w.speed, -5000.0..=5000.0, false, false);
+                    if let Some(d) = &mut w.direction {
+                        ch |= pair_row(ui, "direction [x, z]", d, 0.01);
+                    }
+                    if let Some(e) = &mut w.epicentre {
+                        ch |= pair_row(ui, "epicentre [x, z]", e, 10.0);
+                    }
+                    if let Some(q) = &mut w.steepness {
+                        ch |= slider(ui, "steepness Q", q, 0.0..=1.0, false, false);
+                    }
+                    ui.separator();
+                });
+            }
+            if let Some(i) = remove {
+                sea.waves.remove(i);
+                ch = true;
+            }
+            ui.horizontal(|ui| {
+                for k in WaveKind::ALL {
+                    if ui.button(format!("+ {}", k.name())).clicked() {
+                        sea.waves.push(new_wave(k));
+                        ch = true;
+                    }
+                }
+            });
+        });
+    let mut ball = s.ball.clone();
+    egui::CollapsingHeader::new("Beach ball")
+        .default_open(true)
+        .show(ui, |ui| {
+            let mut has = ball.is_some();
+            if ui
+                .checkbox(&mut has, format!("a beach ball{ON_RESET}"))
+                .changed()
+            {
+                ball = has.then(|| deforma::scene::BallConfig {
+                    density: Some(0.0001),
+                    ..Default::default()
+                });
+                ch = true;
+            }
+            if let Some(b) = &mut ball {
+                ch |= combo(
+                    ui,
+                    "mode",
+                    &mut b.mode,
+                    &[BallMode::Kinematic, BallMode::Buoyant],
+                    |m| match m {
+                        BallMode::Kinematic => "kinematic",
+                        BallMode::Buoyant => "buoyant",
+                    },
+                    true,
+                );
+                ch |= slider(ui, "radius", &mut b.radius, 1.0..=500.0, true, true);
+                if let Some(d) = &mut b.density {
+                    ch |= slider(ui, "density", d, 1e-6..=0.01, true, true);
+                } else if let Some(m) = &mut b.mass {
+                    ch |= slider(ui, "mass", m, 1e-3..=1e4, true, true);
+                }
+                ch |= slider(
+                    ui,
+                    "water density",
+                    &mut b.water_density,
+                    1e-5..=0.1,
+                    true,
+                    true,
+                );
+                ch |= vec3_row(ui, "position", &mut b.position, 5.0, true);
+            }
+        });
+    if ch {
+        s.sea = Some(sea);
+        s.ball = ball;
+    }
+    ch
 }

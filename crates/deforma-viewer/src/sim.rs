@@ -4,6 +4,7 @@
 
 use deforma::goal::GoalSim;
 use deforma::scene::{Scene, SceneKind};
+use deforma::waves::SeaSim;
 
 use crate::clock;
 
@@ -11,6 +12,8 @@ use crate::clock;
 pub enum Sim {
     /// A goal net and its ball.
     Goal(Box<GoalSim>),
+    /// A sea and its beach ball.
+    Sea(Box<SeaSim>),
 }
 
 /// How many samples the plots keep.
@@ -37,12 +40,22 @@ pub struct Figures {
     pub springs_broken: usize,
     /// Contact springs (goal).
     pub contacts: usize,
+    /// Waves (sea).
+    pub waves: usize,
+    /// Lowest and highest surface height so far (sea).
+    pub height_range: [f64; 2],
+    /// The beach ball's height (sea).
+    pub ball_height: f64,
+    /// How far the beach ball floats from its waterline (sea).
+    pub surface_gap: f64,
     /// Kinetic energy: net + ball (goal), ball (sea).
     pub kinetic: f64,
     /// (time, kinetic energy) samples, oldest first.
     pub kinetic_history: Vec<(f64, f64)>,
     /// (time, contacts) samples, oldest first.
     pub contact_history: Vec<(f64, f64)>,
+    /// (time, beach-ball height) samples, oldest first.
+    pub height_history: Vec<(f64, f64)>,
     /// The error that stopped the simulation, if any.
     pub error: Option<String>,
 }
@@ -52,6 +65,7 @@ impl Figures {
         for (h, v) in [
             (&mut self.kinetic_history, self.kinetic),
             (&mut self.contact_history, self.contacts as f64),
+            (&mut self.height_history, self.ball_height),
         ] {
             if h.len() == HISTORY {
                 h.remove(0);
@@ -68,7 +82,9 @@ impl Sim {
             SceneKind::Goal => Ok(Sim::Goal(Box::new(
                 GoalSim::new(scene).map_err(|e| e.to_string())?,
             ))),
-            SceneKind::Sea => Err("sea scenes are not drawn by this viewer yet".to_string()),
+            SceneKind::Sea => Ok(Sim::Sea(Box::new(
+                SeaSim::new(scene).map_err(|e| e.to_string())?,
+            ))),
         }
     }
 
@@ -76,6 +92,7 @@ impl Sim {
     pub fn dt(&self) -> f64 {
         match self {
             Sim::Goal(g) => g.dt,
+            Sim::Sea(s) => s.dt,
         }
     }
 
@@ -83,6 +100,7 @@ impl Sim {
     pub fn time(&self) -> f64 {
         match self {
             Sim::Goal(g) => g.time,
+            Sim::Sea(s) => s.time,
         }
     }
 
@@ -90,6 +108,7 @@ impl Sim {
     pub fn step(&mut self) -> Result<(), String> {
         match self {
             Sim::Goal(g) => g.step().map(|_| ()).map_err(|e| e.to_string()),
+            Sim::Sea(s) => s.step().map_err(|e| e.to_string()),
         }
     }
 
@@ -105,6 +124,7 @@ impl Sim {
                     g.state.v[a][n] = b.velocity[a];
                 }
             }
+            Sim::Sea(_) => {}
         }
     }
 
@@ -118,6 +138,18 @@ impl Sim {
                 f.springs_broken = g.broken;
                 f.contacts = g.contacts;
                 f.kinetic = g.net_kinetic_energy() + g.ball_kinetic_energy();
+            }
+            Sim::Sea(s) => {
+                f.time = s.time;
+                f.steps = s.steps;
+                f.waves = s.waves.len();
+                f.height_range = [s.height_min, s.height_max];
+                if let Some(b) = &s.ball {
+                    let v = b.velocity;
+                    f.kinetic = 0.5 * b.mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+                    f.ball_height = b.position[1];
+                    f.surface_gap = s.surface_gap(b, s.time);
+                }
             }
         }
         f.push();
@@ -135,7 +167,6 @@ impl Sim {
                 g.net.break_force = n.break_force;
                 g.contact = deforma::contact::Contact::new(&edit.contact_or_default());
                 g.gravity = edit.gravity;
-                g.dt = edit.sim.dt;
                 g.integrator = edit.sim.integrator;
                 g.substeps = edit.sim.substeps;
                 let b = edit.ball_or_default();
@@ -143,6 +174,16 @@ impl Sim {
                 g.ball.mass = b.goal_mass();
                 let bi = g.ball_index();
                 g.inv_mass[bi] = 1.0 / g.ball.mass;
+            }
+            Sim::Sea(s) => {
+                s.gravity = edit.gravity;
+                if let Some(cfg) = &edit.sea {
+                    if let Ok(w) = cfg.resolve_waves() {
+                        s.waves = w;
+                        let t = s.time;
+                        s.map.update(&s.waves, t);
+                    }
+                }
             }
         }
         needs_rebuild(running, edit)
@@ -161,7 +202,6 @@ fn normalise(s: &Scene) -> Scene {
     s.name = String::new();
     s.gravity = [0.0; 3];
     let sim = deforma::scene::SimConfig::default();
-    s.sim.dt = sim.dt;
     s.sim.integrator = sim.integrator;
     s.sim.substeps = sim.substeps;
     s.sim.duration = sim.duration;
@@ -178,6 +218,18 @@ fn normalise(s: &Scene) -> Scene {
         b.radius = 1.0;
         b.mass = None;
         s.ball = Some(b);
+    }
+    if let Some(sea) = &mut s.sea {
+        // The waves (a list, a preset's draws) are replaced live; the map and the ball wait.
+        let d = deforma::waves::SeaConfig::default();
+        sea.waves = d.waves;
+        sea.preset = d.preset;
+        sea.count = d.count;
+        sea.seed = d.seed;
+        sea.kind = d.kind;
+        sea.steepness = d.steepness;
+        sea.direction = d.direction;
+        sea.spread = d.spread;
     }
     s
 }

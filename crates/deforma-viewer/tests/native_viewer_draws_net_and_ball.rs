@@ -1,8 +1,9 @@
-//! Opens the native viewer under Xvfb on the goal scene for a few frames, reads back its frame
-//! buffer (the binary's `--screenshot` mode), and checks the picture where the viewer says the
-//! ball and the net are: the ball's colour at the ball, a spring at the springs, background
-//! away from the net, and the egui panel on the left. Skips, with a notice, only when
-//! `xvfb-run` is absent (`.ci/run` installs it, so CI always runs this).
+//! Opens the native viewer under Xvfb for a few frames, reads back its frame buffer (the
+//! binary's `--screenshot` mode), and checks the picture where the viewer says things are. Goal:
+//! the ball's colour at the ball, a spring at the springs, pins at the pins, background away
+//! from the net, the egui panel on the left. Sea: the beach ball's stripes at the ball, the
+//! sea's blue at the surface points. Skips, with a notice, only when `xvfb-run` is absent
+//! (`.ci/run` installs it, so CI always runs this).
 
 use std::path::Path;
 use std::process::Command;
@@ -167,4 +168,61 @@ fn native_viewer_draws_net_and_ball() {
         .filter(|&y| near(img.pixel(4, y), PANEL, 2))
         .count();
     assert!(fill > 500, "panel fill in {fill} of 720 rows");
+}
+
+/// Whether a pixel is the sea's blue (troughs deep blue to crests pale blue-green, lit).
+fn sea_blue(p: [u8; 3]) -> bool {
+    p[2] as i32 > p[0] as i32 + 30 && !near(p, BACKGROUND, 8)
+}
+
+#[test]
+fn native_viewer_draws_the_sea_and_beach_ball() {
+    if !xvfb() {
+        println!("SKIPPED native_viewer_draws_the_sea_and_beach_ball: xvfb-run is not installed");
+        return;
+    }
+    let (img, j) = shoot(&["rough-sea", "--frames", "60"], "sea");
+    assert_eq!(j["kind"], "sea");
+    let panel = j["panel_px"].as_f64().unwrap();
+    // The beach ball: on screen, and its pixels are its stripes' colours, not the sea's.
+    let (bx, by) = xy(&j["ball"]);
+    let r = j["ball_radius_px"].as_f64().unwrap();
+    assert!(
+        in_scene((bx, by), panel) && r > 10.0,
+        "ball at {bx}, {by}, r {r}"
+    );
+    let mut striped = 0;
+    for k in 0..16 {
+        let a = k as f64 / 16.0 * std::f64::consts::TAU;
+        let p = img.pixel(
+            (bx + 0.6 * r * a.cos()) as usize,
+            (by + 0.6 * r * a.sin()) as usize,
+        );
+        if !sea_blue(p) && !near(p, BACKGROUND, 8) {
+            striped += 1;
+        }
+    }
+    assert!(
+        striped >= 12,
+        "{striped} of 16 points on the ball are not the ball"
+    );
+    // The sea: the surface points the viewer projected (those on screen, off the ball) are
+    // sea-blue where they are not hidden behind a nearer crest, which is blue too.
+    let pts = j["surface_points"].as_array().unwrap();
+    let (mut seen, mut blue) = (0, 0);
+    for p in pts {
+        let (x, y) = xy(p);
+        if !in_scene((x, y), panel) || ((x - bx).powi(2) + (y - by).powi(2)).sqrt() < r + 4.0 {
+            continue;
+        }
+        seen += 1;
+        if sea_blue(img.pixel(x as usize, y as usize)) {
+            blue += 1;
+        }
+    }
+    assert!(seen > 100, "only {seen} surface points on screen");
+    assert!(
+        blue as f64 >= 0.95 * seen as f64,
+        "sea-blue at {blue} of {seen} surface points"
+    );
 }

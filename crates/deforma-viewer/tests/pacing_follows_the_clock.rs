@@ -15,7 +15,8 @@ fn one_wall_second_at_real_time_is_one_simulated_second() {
 
 #[test]
 fn slow_motion_scales_the_steps() {
-    let mut p = Pacer { speed: 0.1, ..Pacer::default() };
+    let mut p = Pacer::default();
+    p.speed = 0.1;
     let steps: u64 = (0..60).map(|_| p.due(1000.0 / 60.0, 0.001)).sum();
     assert!((99..=100).contains(&steps), "{steps}");
 }
@@ -27,6 +28,10 @@ fn a_stall_is_not_caught_up_and_forget_drops_owed_time() {
     assert_eq!(p.due(5000.0, 0.001), 100);
     assert_eq!(p.due(0.5, 0.001), 0);
     p.forget();
-    assert_eq!(p.due(0.6, 0.001), 0, "the 0.5 ms owed before forget() is gone");
+    assert_eq!(
+        p.due(0.6, 0.001),
+        0,
+        "the 0.5 ms owed before forget() is gone"
+    );
     assert_eq!(p.due(0.5, 0.001), 1);
 }

@@ -22,7 +22,9 @@ fn stepping_through_the_viewer_is_the_library_step() {
         lib.step().unwrap();
     }
     assert_eq!(sim::advance(&mut view, &mut pacer, 400, &mut f), 400);
-    let Sim::Goal(g) = &view else { panic!("a goal scene") };
+    let Sim::Goal(g) = &view else {
+        panic!("a goal scene")
+    };
     for a in 0..3 {
         for (x, y) in g.state.x[a].iter().zip(&lib.state.x[a]) {
             assert_eq!(x.to_bits(), y.to_bits());
@@ -47,18 +49,27 @@ fn live_keys_apply_at_once_and_the_rest_wait_for_reset() {
     net.break_force = f64::INFINITY;
     edit.net = Some(net.clone());
     edit.sim.integrator = deforma::scene::Integrator::Rk4;
-    assert!(!view.apply_live(&running, &edit), "stiffness, break force and integrator are live");
+    assert!(
+        !view.apply_live(&running, &edit),
+        "stiffness, break force and integrator are live"
+    );
     let Sim::Goal(g) = &view else { panic!() };
     assert_eq!(g.net.stiffness, 250.0);
     assert_eq!(g.integrator, deforma::scene::Integrator::Rk4);
     assert!(g.net.break_force.is_infinite());
     let mut dt = running.clone();
     dt.sim.dt = 0.0005;
-    assert!(needs_rebuild(&running, &dt), "dt applies on reset (time is steps × dt)");
+    assert!(
+        needs_rebuild(&running, &dt),
+        "dt applies on reset (time is steps × dt)"
+    );
 
     net.layout = Layout::Shear;
     edit.net = Some(net);
-    assert!(view.apply_live(&running, &edit), "a layout change needs a rebuild");
+    assert!(
+        view.apply_live(&running, &edit),
+        "a layout change needs a rebuild"
+    );
     let mut nodes = running.clone();
     nodes.net.as_mut().unwrap().nodes = [10, 10];
     assert!(needs_rebuild(&running, &nodes));
@@ -67,7 +78,10 @@ fn live_keys_apply_at_once_and_the_rest_wait_for_reset() {
     assert!(!needs_rebuild(&running, &mass), "the ball's mass is live");
     let mut speed = running.clone();
     speed.ball.as_mut().unwrap().velocity = [0.0, 0.0, -900.0];
-    assert!(needs_rebuild(&running, &speed), "the ball's start velocity applies on reset");
+    assert!(
+        needs_rebuild(&running, &speed),
+        "the ball's start velocity applies on reset"
+    );
 }
 
 #[test]
@@ -92,7 +106,8 @@ fn a_saved_scene_reads_back_equal() {
     s.net.as_mut().unwrap().layout = Layout::StructuralBend;
     s.net.as_mut().unwrap().break_force = f64::INFINITY;
     s.sim.integrator = deforma::scene::Integrator::Rk4;
-    let path = std::env::temp_dir().join(format!("deforma-viewer-save-{}.toml", std::process::id()));
+    let path =
+        std::env::temp_dir().join(format!("deforma-viewer-save-{}.toml", std::process::id()));
     deforma_viewer::app::save_scene(&s, &path).unwrap();
     let back = Scene::from_toml(&std::fs::read_to_string(&path).unwrap()).unwrap();
     assert_eq!(back, s);
@@ -107,8 +122,12 @@ fn a_saved_scene_reads_back_equal() {
 
 #[test]
 fn the_web_page_query_names_a_scene_and_overrides() {
-    let (scene, set) = deforma_viewer::parse_query("?scene=calm-sea&set=net.nodes%3D%5B100%2C100%5D&set=a=b&x=1");
+    let (scene, set) =
+        deforma_viewer::parse_query("?scene=calm-sea&set=net.nodes%3D%5B100%2C100%5D&set=a=b&x=1");
     assert_eq!(scene, "calm-sea");
-    assert_eq!(set, vec!["net.nodes=[100,100]".to_string(), "a=b".to_string()]);
+    assert_eq!(
+        set,
+        vec!["net.nodes=[100,100]".to_string(), "a=b".to_string()]
+    );
     assert_eq!(deforma_viewer::parse_query("").0, "goal");
 }
