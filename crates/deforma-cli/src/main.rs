@@ -1,6 +1,8 @@
 //! `deforma`: run, inspect, study, benchmark and export the deforma simulations.
 
+mod gltf;
 mod output;
+mod render;
 mod run;
 
 use std::path::PathBuf;

@@ -7,7 +7,10 @@ use clap::Args;
 use deforma::goal::{GoalRecorder, GoalSim, GoalSummary};
 use deforma::scene::{Scene, SceneKind};
 
+use crate::gltf::GltfRecorder;
 use crate::output::OutputSet;
+use crate::render::camera::Orbit;
+use crate::render::{self, FrameSink, RenderOptions};
 use crate::{load_scene, Failure};
 
 /// Arguments of `deforma run`.
@@ -33,6 +36,28 @@ pub struct RunArgs {
     /// Output frame rate of series.csv rows and frames: frame k is the state at time k / FPS.
     #[arg(long, default_value_t = 60.0)]
     pub fps: f64,
+    /// Draw the run into --out, headless: PNG frames (render/frame_00000.png ...), an animated
+    /// GIF (run.gif), or an MP4 (run.mp4, needs the ffmpeg program).
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    pub render: Option<render::Format>,
+    /// Picture size for --render, WIDTHxHEIGHT pixels.
+    #[arg(long, value_name = "WxH", value_parser = render::parse_size, default_value = "640x360")]
+    pub size: (usize, usize),
+    /// Camera for --render: AZIMUTH,ELEVATION,DISTANCE[,TX,TY,TZ] (degrees around +y from +z,
+    /// degrees above the ground, units from the target; the target defaults to the origin).
+    /// Without it each scene kind has its own view.
+    #[arg(long, value_name = "A,E,D", value_parser = Orbit::parse, allow_hyphen_values = true)]
+    pub camera: Option<Orbit>,
+    /// Write the whole run as an animated binary glTF 2.0 file into --out (scene.glb).
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    pub export: Option<Export>,
+}
+
+/// `--export`: animated scene files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Export {
+    /// `DIR/scene.glb`: binary glTF 2.0 with the run as an animation.
+    Gltf,
 }
 
 impl RunArgs {
@@ -55,7 +80,34 @@ impl RunArgs {
         if !(self.fps.is_finite() && self.fps > 0.0) {
             return Err(Failure::Input(format!("--fps {}: must be a finite number > 0", self.fps)));
         }
+        if self.out.is_none() {
+            if let Some(f) = self.render {
+                let f = format!("{f:?}").to_lowercase();
+                return Err(Failure::Input(format!(
+                    "--render {f} needs --out DIR to write the pictures into"
+                )));
+            }
+            if self.export.is_some() {
+                return Err(Failure::Input(
+                    "--export gltf needs --out DIR to write scene.glb into".into(),
+                ));
+            }
+        }
         Ok(())
+    }
+
+    /// The picture sink of `--render`, if asked for (for MP4 this starts ffmpeg).
+    pub fn frame_sink(&self, scene: &Scene) -> Result<Option<FrameSink>, Failure> {
+        let Some(format) = self.render else {
+            return Ok(None);
+        };
+        let opts = RenderOptions {
+            format,
+            size: self.size,
+            orbit: self.camera.unwrap_or_else(|| render::default_orbit(scene)),
+            fps: self.fps,
+        };
+        FrameSink::new(opts, scene).map(Some)
     }
 }
 
@@ -97,6 +149,18 @@ fn run_goal(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
     let mut series = String::from(
         "time,ball_x,ball_y,ball_z,ball_vx,ball_vy,ball_vz,contacts,broken,kinetic_energy,deflection,max_deflection,cg_iterations\n",
     );
+    let mut sink = args.frame_sink(scene)?;
+    let mut gltf = (args.export == Some(Export::Gltf))
+        .then(|| GltfRecorder::for_goal(&sim, &scene.name, args.fps));
+    let mut picture = |sim: &GoalSim| -> Result<(), Failure> {
+        if let Some(s) = sink.as_mut() {
+            s.goal_frame(sim)?;
+        }
+        if let Some(g) = gltf.as_mut() {
+            g.goal_frame(sim);
+        }
+        Ok(())
+    };
     let mut next = 0usize;
     let row = |sim: &GoalSim, rec: &GoalRecorder, series: &mut String| {
         let p = sim.ball_position();
@@ -121,6 +185,7 @@ fn run_goal(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
     };
     if args.out.is_some() && frames.first() == Some(&0) {
         row(&sim, &rec, &mut series);
+        picture(&sim)?;
         next = 1;
     }
     for _ in 0..steps {
@@ -128,15 +193,29 @@ fn run_goal(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
         rec.observe(&sim);
         if args.out.is_some() && next < frames.len() && sim.steps == frames[next] {
             row(&sim, &rec, &mut series);
+            picture(&sim)?;
             next += 1;
         }
     }
     let summary = rec.summary(&sim, &scene.name);
     let json = serde_json::to_string(&summary).expect("summary serialises");
+    let mut wrote: Vec<String> = Vec::new();
     if let Some(dir) = &args.out {
         let mut out = OutputSet::default();
         out.add("summary.json", format!("{json}\n").into_bytes());
         out.add("series.csv", series.into_bytes());
+        if let Some(s) = sink.take() {
+            wrote.push(s.finish(&mut out)?);
+        }
+        if let Some(g) = gltf.take() {
+            let bytes = g.to_glb();
+            wrote.push(format!(
+                "scene.glb ({} frames, {} KiB)",
+                g.frames(),
+                bytes.len().div_ceil(1024)
+            ));
+            out.add("scene.glb", bytes);
+        }
         out.commit(dir)?;
     }
     if args.json {
@@ -145,6 +224,9 @@ fn run_goal(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
         print_goal(scene, &sim, &summary);
         if let Some(dir) = &args.out {
             println!("wrote {}/summary.json and series.csv", dir.display());
+            for w in &wrote {
+                println!("wrote {}/{w}", dir.display());
+            }
         }
     }
     Ok(())

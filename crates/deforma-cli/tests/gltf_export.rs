@@ -1,0 +1,312 @@
+//! `deforma run goal --export gltf`: `scene.glb` passes the Khronos glTF-Validator (when node
+//! and the npm package `gltf-validator` are installed, as `.ci/run` does), and parsed back, its
+//! frame count, vertex count, net shapes and ball track are the run's.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use deforma::goal::GoalSim;
+use deforma::scene::Scene;
+use serde_json::Value;
+
+fn repo_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("deforma-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// A GLB split into its JSON and its binary chunk.
+struct Glb {
+    json: Value,
+    bin: Vec<u8>,
+}
+
+impl Glb {
+    fn parse(bytes: &[u8]) -> Glb {
+        let u32_at = |o: usize| u32::from_le_bytes(bytes[o..o + 4].try_into().unwrap()) as usize;
+        assert_eq!(&bytes[0..4], b"glTF");
+        assert_eq!(u32_at(4), 2, "version");
+        assert_eq!(u32_at(8), bytes.len(), "total length");
+        let jlen = u32_at(12);
+        assert_eq!(&bytes[16..20], b"JSON");
+        assert_eq!(jlen % 4, 0);
+        let json: Value = serde_json::from_slice(&bytes[20..20 + jlen]).expect("JSON chunk");
+        let b = 20 + jlen;
+        let blen = u32_at(b);
+        assert_eq!(&bytes[b + 4..b + 8], b"BIN\0");
+        assert_eq!(blen % 4, 0);
+        Glb {
+            json,
+            bin: bytes[b + 8..b + 8 + blen].to_vec(),
+        }
+    }
+
+    /// The floats of a FLOAT accessor, `count × components` of them.
+    fn floats(&self, accessor: usize) -> Vec<f32> {
+        let a = &self.json["accessors"][accessor];
+        assert_eq!(a["componentType"], 5126);
+        let comps = match a["type"].as_str().unwrap() {
+            "SCALAR" => 1,
+            "VEC3" => 3,
+            "VEC4" => 4,
+            t => panic!("type {t}"),
+        };
+        let v = &self.json["bufferViews"][a["bufferView"].as_u64().unwrap() as usize];
+        let off = v["byteOffset"].as_u64().unwrap_or(0) as usize
+            + a["byteOffset"].as_u64().unwrap_or(0) as usize;
+        let n = a["count"].as_u64().unwrap() as usize * comps;
+        (0..n)
+            .map(|k| f32::from_le_bytes(self.bin[off + 4 * k..off + 4 * k + 4].try_into().unwrap()))
+            .collect()
+    }
+
+    fn node(&self, name: &str) -> (usize, &Value) {
+        let nodes = self.json["nodes"].as_array().unwrap();
+        let k = nodes
+            .iter()
+            .position(|n| n["name"] == name)
+            .unwrap_or_else(|| panic!("node {name}"));
+        (k, &nodes[k])
+    }
+
+    /// The sampler output accessor that animates `path` of node `node`.
+    fn channel_output(&self, node: usize, path: &str) -> (usize, usize, String) {
+        let anim = &self.json["animations"][0];
+        let ch = anim["channels"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["target"]["node"] == node && c["target"]["path"] == path)
+            .unwrap_or_else(|| panic!("no {path} channel for node {node}"));
+        let s = &anim["samplers"][ch["sampler"].as_u64().unwrap() as usize];
+        (
+            s["input"].as_u64().unwrap() as usize,
+            s["output"].as_u64().unwrap() as usize,
+            s["interpolation"].as_str().unwrap().to_string(),
+        )
+    }
+}
+
+/// Runs `deforma run ARGS... --out DIR --export gltf` and returns DIR.
+fn export(name: &str, args: &[&str]) -> PathBuf {
+    let dir = out_dir(name);
+    let out = Command::new(env!("CARGO_BIN_EXE_deforma"))
+        .args(["run"])
+        .args(args)
+        .args(["--export", "gltf", "--out"])
+        .arg(&dir)
+        .output()
+        .expect("deforma runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    dir
+}
+
+/// Runs the Khronos validator on a file; `None` (with a printed notice) when it is not installed.
+pub fn validate(file: &Path) -> Option<(bool, String)> {
+    let root = repo_root();
+    let installed = root
+        .join(".ci/node_modules/gltf-validator/package.json")
+        .is_file();
+    let node = Command::new("node")
+        .arg("--version")
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    if !installed || !node {
+        eprintln!(
+            "NOTICE: skipping the glTF-Validator check: {} (run `npm install --prefix .ci gltf-validator`, as .ci/run does)",
+            if node { "gltf-validator is not installed in .ci/node_modules" } else { "node is not installed" }
+        );
+        return None;
+    }
+    let out = Command::new("node")
+        .arg(root.join("scripts/validate-gltf.mjs"))
+        .arg(file)
+        .output()
+        .expect("node runs");
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    Some((out.status.success(), text))
+}
+
+#[test]
+fn goal_glb_passes_the_validator_and_matches_the_run() {
+    // 0.5 s at 30 frames/s: frame k at step round(k / (30 · 0.001)), k = 0..=15.
+    let dir = export("gltf-goal", &["goal", "--duration", "0.5", "--fps", "30"]);
+    let file = dir.join("scene.glb");
+    if let Some((ok, report)) = validate(&file) {
+        assert!(ok, "glTF-Validator found errors:\n{report}");
+        assert!(report.contains("0 errors"), "{report}");
+    }
+    let glb = Glb::parse(&std::fs::read(&file).unwrap());
+    let frames = 16;
+    assert_eq!(glb.json["asset"]["version"], "2.0");
+    assert_eq!(glb.json["asset"]["extras"]["frames"], frames);
+
+    // The simulation, stepped by the test itself, at the frames' steps.
+    let scene = Scene::builtin("goal").unwrap();
+    let mut sim = GoalSim::new(&scene).unwrap();
+    let steps: Vec<u64> = (0..frames)
+        .map(|k| (k as f64 / (30.0 * 0.001)).round() as u64)
+        .collect();
+    let mut states = Vec::new();
+    for &s in &steps {
+        while sim.steps < s {
+            sim.step().unwrap();
+        }
+        states.push(sim.clone());
+    }
+    assert!(
+        states.last().unwrap().broken > 0,
+        "springs break within 0.5 s"
+    );
+
+    // The net: a LINES mesh with two vertices per start spring, one morph target per frame
+    // after the first.
+    let (net_node, node) = glb.node("net");
+    let mesh = &glb.json["meshes"][node["mesh"].as_u64().unwrap() as usize];
+    let prim = &mesh["primitives"][0];
+    assert_eq!(prim["mode"], 1);
+    let springs = states[0].initial_springs;
+    assert_eq!(springs, 760);
+    let base = glb.floats(prim["attributes"]["POSITION"].as_u64().unwrap() as usize);
+    assert_eq!(base.len(), 2 * springs * 3, "vertex count");
+    let targets = prim["targets"].as_array().unwrap();
+    assert_eq!(targets.len(), frames - 1);
+    // Spring ends in the simulator's order (families, then rows, then columns).
+    let mut ends = Vec::new();
+    {
+        let net = &states[0].net;
+        for (f, fam) in net.families.iter().enumerate() {
+            for j in 0..net.ny {
+                for i in 0..net.nx {
+                    if fam.is_alive(i, j) {
+                        let b = (j as isize + fam.dj) as usize * net.nx
+                            + (i as isize + fam.di) as usize;
+                        ends.push((f, i, j, j * net.nx + i, b));
+                    }
+                }
+            }
+        }
+    }
+    let mut collapsed = 0;
+    for (k, st) in states.iter().enumerate() {
+        let delta = if k == 0 {
+            vec![0.0; base.len()]
+        } else {
+            glb.floats(targets[k - 1]["POSITION"].as_u64().unwrap() as usize)
+        };
+        for (s, &(f, i, j, a, b)) in ends.iter().enumerate() {
+            let alive = st.net.families[f].is_alive(i, j);
+            let want = [
+                st.state.position(a),
+                if alive {
+                    st.state.position(b)
+                } else {
+                    st.state.position(a)
+                },
+            ];
+            for (e, w) in want.iter().enumerate() {
+                for (ax, want) in w.iter().enumerate() {
+                    let o = (2 * s + e) * 3 + ax;
+                    let got = base[o] + delta[o];
+                    // f32 storage of values up to ~400 units: a few ulps of 400.
+                    assert!(
+                        (got as f64 - want).abs() < 1e-3,
+                        "frame {k} spring {s} end {e} axis {ax}: {got} vs {want}"
+                    );
+                }
+            }
+            if !alive && k + 1 == frames {
+                collapsed += 1;
+            }
+        }
+    }
+    assert_eq!(
+        collapsed,
+        states[frames - 1].broken,
+        "broken springs collapse to a point"
+    );
+
+    // Its weights: STEP, target k − 1 on from frame k.
+    let (input, output, interp) = glb.channel_output(net_node, "weights");
+    assert_eq!(interp, "STEP");
+    let times = glb.floats(input);
+    assert_eq!(times.len(), frames);
+    for (k, t) in times.iter().enumerate() {
+        assert!((*t as f64 - states[k].time).abs() < 1e-6);
+    }
+    let w = glb.floats(output);
+    assert_eq!(w.len(), frames * (frames - 1));
+    for k in 0..frames {
+        for t in 0..frames - 1 {
+            assert_eq!(
+                w[k * (frames - 1) + t],
+                if k >= 1 && t == k - 1 { 1.0 } else { 0.0 }
+            );
+        }
+    }
+
+    // The ball: a node with a translation track equal to the simulated centre.
+    let (ball_node, _) = glb.node("ball");
+    let (input, output, _) = glb.channel_output(ball_node, "translation");
+    assert_eq!(glb.floats(input).len(), frames);
+    let track = glb.floats(output);
+    assert_eq!(track.len(), frames * 3);
+    for (k, st) in states.iter().enumerate() {
+        let c = st.ball_position();
+        for ax in 0..3 {
+            assert!((track[3 * k + ax] as f64 - c[ax]).abs() < 1e-3, "frame {k}");
+        }
+    }
+    let (_, rot, _) = glb.channel_output(ball_node, "rotation");
+    let q = glb.floats(rot);
+    assert_eq!(q.len(), frames * 4);
+    for k in 0..frames {
+        let n: f32 = q[4 * k..4 * k + 4].iter().map(|v| v * v).sum();
+        assert!((n - 1.0).abs() < 1e-3, "rotation {k} is a unit quaternion");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn validator_rejects_a_broken_file() {
+    // The validator check above could fail: a GLB with a POSITION accessor that runs past its
+    // buffer must be reported as an error.
+    let dir = export("gltf-bad", &["goal", "--duration", "0.05", "--fps", "20"]);
+    let file = dir.join("scene.glb");
+    let mut glb = Glb::parse(&std::fs::read(&file).unwrap());
+    glb.json["accessors"][0]["count"] = serde_json::json!(1_000_000);
+    let mut json = serde_json::to_vec(&glb.json).unwrap();
+    while json.len() % 4 != 0 {
+        json.push(b' ');
+    }
+    let total = 12 + 8 + json.len() + 8 + glb.bin.len();
+    let mut bytes = Vec::new();
+    bytes.extend_from_slice(b"glTF");
+    bytes.extend_from_slice(&2u32.to_le_bytes());
+    bytes.extend_from_slice(&(total as u32).to_le_bytes());
+    bytes.extend_from_slice(&(json.len() as u32).to_le_bytes());
+    bytes.extend_from_slice(b"JSON");
+    bytes.extend_from_slice(&json);
+    bytes.extend_from_slice(&(glb.bin.len() as u32).to_le_bytes());
+    bytes.extend_from_slice(b"BIN\0");
+    bytes.extend_from_slice(&glb.bin);
+    let bad = dir.join("bad.glb");
+    std::fs::write(&bad, bytes).unwrap();
+    if let Some((ok, report)) = validate(&bad) {
+        assert!(!ok, "the validator passed a broken file:\n{report}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,0 +1,199 @@
+//! `deforma run --render gif|mp4` and the flags' checks: an animated GIF on the run's clock,
+//! MP4 through ffmpeg (or a clear message naming it when it is missing), and bad `--render`,
+//! `--size`, `--camera` values refused with exit status 2 before anything runs.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("deforma-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn deforma(args: &[&str], dir: Option<&PathBuf>) -> Output {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_deforma"));
+    c.args(args);
+    if let Some(d) = dir {
+        c.arg("--out").arg(d);
+    }
+    c.output().expect("deforma runs")
+}
+
+#[test]
+fn gif_keeps_the_runs_clock() {
+    let dir = out_dir("gif");
+    let out = deforma(
+        &[
+            "run",
+            "goal",
+            "--duration",
+            "0.5",
+            "--render",
+            "gif",
+            "--size",
+            "320x180",
+        ],
+        Some(&dir),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let file = std::fs::File::open(dir.join("run.gif")).expect("run.gif");
+    let mut opts = gif::DecodeOptions::new();
+    opts.set_color_output(gif::ColorOutput::Indexed);
+    let mut dec = opts.read_info(file).expect("a GIF");
+    assert_eq!((dec.width(), dec.height()), (320, 180));
+    let (mut frames, mut total) = (0, 0u32);
+    while let Some(f) = dec.read_next_frame().expect("frames decode") {
+        assert!(
+            f.delay >= 2,
+            "delay {} cs would be slowed down by viewers",
+            f.delay
+        );
+        frames += 1;
+        total += f.delay as u32;
+    }
+    // 60 frames/s over 0.5 s is 31 frames; a GIF keeps every 2nd (≤ 50 frames/s), each shown
+    // until the next: 16 kept frames end at frame 32, 32 / 60 s = 53 cs.
+    assert!((2..=16).contains(&frames), "{frames} frames");
+    assert_eq!(total, 53);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn mp4_needs_ffmpeg_and_says_so() {
+    // With no ffmpeg on PATH: exit 1, a message naming it and how to install it, nothing written.
+    let dir = out_dir("mp4-missing");
+    let empty = out_dir("empty-path");
+    std::fs::create_dir_all(&empty).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_deforma"))
+        .args([
+            "run",
+            "goal",
+            "--duration",
+            "0.1",
+            "--render",
+            "mp4",
+            "--out",
+        ])
+        .arg(&dir)
+        .env("PATH", &empty)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("ffmpeg") && err.contains("apt-get install ffmpeg"),
+        "{err}"
+    );
+    assert!(
+        !dir.exists() || std::fs::read_dir(&dir).unwrap().next().is_none(),
+        "nothing is written"
+    );
+    let _ = std::fs::remove_dir_all(&empty);
+
+    // With ffmpeg: a real MP4.
+    let have = Command::new("ffmpeg")
+        .arg("-version")
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    if !have {
+        eprintln!("NOTICE: ffmpeg is not installed; the MP4 encoding itself was not tried");
+        return;
+    }
+    let out = deforma(
+        &[
+            "run",
+            "goal",
+            "--duration",
+            "0.2",
+            "--render",
+            "mp4",
+            "--size",
+            "321x181",
+        ],
+        Some(&dir),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mp4 = std::fs::read(dir.join("run.mp4")).expect("run.mp4");
+    assert_eq!(&mp4[4..8], b"ftyp", "an MP4 file");
+    let probe = Command::new("ffprobe")
+        .args([
+            "-v",
+            "error",
+            "-count_frames",
+            "-select_streams",
+            "v:0",
+            "-show_entries",
+        ])
+        .args(["stream=nb_read_frames,width,height", "-of", "csv=p=0"])
+        .arg(dir.join("run.mp4"))
+        .output();
+    if let Ok(p) = probe {
+        if p.status.success() {
+            // Odd sizes are padded to even ones for H.264; 0.2 s at 60 frames/s is 13 frames.
+            assert_eq!(String::from_utf8_lossy(&p.stdout).trim(), "322,182,13");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_picture_flags_exit_2_with_a_clear_message() {
+    let dir = out_dir("bad-flags");
+    let cases: &[(&[&str], &str)] = &[
+        (&["run", "goal", "--render", "jpeg"], "jpeg"),
+        (
+            &["run", "goal", "--render", "png", "--size", "640"],
+            "--size 640",
+        ),
+        (
+            &["run", "goal", "--render", "png", "--size", "0x360"],
+            "16..=4096",
+        ),
+        (
+            &["run", "goal", "--render", "png", "--camera", "30,20"],
+            "AZIMUTH,ELEVATION,DISTANCE",
+        ),
+        (
+            &["run", "goal", "--render", "png", "--camera", "30,20,-5"],
+            "distance must be > 0",
+        ),
+        (
+            &["run", "goal", "--render", "png", "--camera", "30,95,100"],
+            "elevation",
+        ),
+        (&["run", "goal", "--export", "obj"], "obj"),
+    ];
+    for (args, want) in cases {
+        let out = deforma(args, Some(&dir));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+    // Pictures need somewhere to go.
+    for (args, want) in [
+        (
+            &["run", "goal", "--render", "gif"][..],
+            "--render gif needs --out",
+        ),
+        (
+            &["run", "goal", "--export", "gltf"][..],
+            "--export gltf needs --out",
+        ),
+    ] {
+        let out = deforma(args, None);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+    assert!(!dir.exists(), "nothing is written");
+}
