@@ -20,12 +20,12 @@
 use serde_json::{json, Value};
 
 use deforma::goal::GoalSim;
+use deforma::waves::{FloatingBall, HeightMap};
 
 use crate::render::paint::{BALL_CAP, BALL_SEGMENTS};
 use crate::render::GOAL_BALL_TILT;
 
 /// The sea's exported grid has at most this many segments along each side.
-#[allow(dead_code)] // used by the sea export
 pub const SEA_MAX_SEGMENTS: usize = 32;
 
 const FLOAT: u32 = 5126;
@@ -61,6 +61,18 @@ pub struct GltfRecorder {
     ball: Option<BallTrack>,
     /// For the net: each start spring as (family, i, j, particle a, particle b).
     springs: Vec<(usize, usize, usize, usize, usize)>,
+    /// For the sea: the height-map points kept, as indices of the map.
+    sea_points: Vec<usize>,
+}
+
+/// `n` indices spread evenly over `0..len`, both ends included (all of them if `len ≤ n`).
+fn thin(len: usize, max_segments: usize) -> Vec<usize> {
+    if len <= max_segments + 1 {
+        return (0..len).collect();
+    }
+    (0..=max_segments)
+        .map(|k| ((k * (len - 1)) as f64 / max_segments as f64).round() as usize)
+        .collect()
 }
 
 fn f3(p: [f64; 3]) -> [f32; 3] {
@@ -103,6 +115,73 @@ impl GltfRecorder {
                 rotation: Vec::new(),
             }),
             springs,
+            sea_points: Vec::new(),
+        }
+    }
+
+    /// A recorder for a sea run: `map` gives the grid (thinned to at most
+    /// [`SEA_MAX_SEGMENTS`] segments a side), `ball` the ball if there is one.
+    pub fn for_sea(map: &HeightMap, ball: Option<&FloatingBall>, scene_name: &str, fps: f64) -> GltfRecorder {
+        let (ix, iz) = (thin(map.nx, SEA_MAX_SEGMENTS), thin(map.nz, SEA_MAX_SEGMENTS));
+        let mut sea_points = Vec::with_capacity(ix.len() * iz.len());
+        for &k in &iz {
+            for &i in &ix {
+                sea_points.push(k * map.nx + i);
+            }
+        }
+        let w = ix.len() as u32;
+        let mut indices = Vec::new();
+        for k in 0..iz.len() as u32 - 1 {
+            for i in 0..w - 1 {
+                let p = k * w + i;
+                // Counter-clockwise seen from above (+y), so the faces point up.
+                indices.extend_from_slice(&[p, p + w, p + 1, p + 1, p + w, p + w + 1]);
+            }
+        }
+        GltfRecorder {
+            scene_name: scene_name.to_string(),
+            fps,
+            times: Vec::new(),
+            meshes: vec![MovingMesh {
+                name: "sea",
+                mode: 4,
+                indices,
+                positions: Vec::new(),
+                normals: Vec::new(),
+                colour: [0.05, 0.30, 0.45, 1.0],
+                double_sided: true,
+            }],
+            ball: ball.map(|b| BallTrack {
+                radius: b.radius,
+                translation: Vec::new(),
+                rotation: Vec::new(),
+            }),
+            springs: Vec::new(),
+            sea_points,
+        }
+    }
+
+    /// Records the sea (`map` displaced to time `t`) and its ball.
+    pub fn sea_frame(&mut self, map: &HeightMap, ball: Option<&FloatingBall>, t: f64) {
+        self.times.push(t as f32);
+        let pts = &self.sea_points;
+        let m = &mut self.meshes[0];
+        m.positions.push(pts.iter().map(|&p| f3(map.position(p))).collect());
+        m.normals.push(
+            pts.iter()
+                .map(|&p| f3([map.normal[0][p], map.normal[1][p], map.normal[2][p]]))
+                .collect(),
+        );
+        if let (Some(track), Some(b)) = (&mut self.ball, ball) {
+            track.translation.push(f3(b.position));
+            // Keep consecutive quaternions in one hemisphere, so interpolation takes the short way.
+            let mut q = b.rotation.map(|v| v as f32);
+            if let Some(prev) = track.rotation.last() {
+                if q.iter().zip(prev).map(|(a, b)| a * b).sum::<f32>() < 0.0 {
+                    q = q.map(|v| -v);
+                }
+            }
+            track.rotation.push(q);
         }
     }
 

@@ -277,3 +277,4 @@ fn print_goal(scene: &Scene, sim: &GoalSim, s: &GoalSummary) {
         n.max_deflection, n.broken, n.detached, n.kinetic_energy
     );
 }
+

@@ -17,6 +17,7 @@ pub mod raster;
 use clap::ValueEnum;
 use deforma::goal::GoalSim;
 use deforma::scene::{Scene, SceneKind};
+use deforma::waves::{FloatingBall, HeightMap};
 
 use camera::{Camera, Orbit};
 use encode::{GifBuilder, Mp4Pipe};
@@ -75,12 +76,20 @@ pub fn default_orbit(scene: &Scene) -> Orbit {
             }
         }
         SceneKind::Sea => {
+            // 0.6 of the sea's size away, but near enough that the ball stays a ball (at most
+            // 60 radii): its start is the target.
             let size = sea_size(scene);
+            let mut distance = 0.6 * size[0].max(size[1]);
+            let mut target = [0.0; 3];
+            if let Some(b) = &scene.ball {
+                distance = distance.min(60.0 * b.radius);
+                target = [b.position[0], 0.0, b.position[2]];
+            }
             Orbit {
                 azimuth: 30.0,
-                elevation: 28.0,
-                distance: 0.95 * size[0].max(size[1]),
-                target: [0.0; 3],
+                elevation: 35.0,
+                distance,
+                target,
             }
         }
     }
@@ -237,6 +246,98 @@ impl FrameSink {
         img
     }
 
+    /// Draws the sea (`map`, displaced to time `t`) and its ball, and hands the frame on.
+    pub fn sea_frame(
+        &mut self,
+        map: &HeightMap,
+        ball: Option<&FloatingBall>,
+        t: f64,
+        waves: usize,
+    ) -> Result<(), Failure> {
+        let img = self.draw_sea(map, ball, t, waves);
+        self.emit(img)
+    }
+
+    /// The picture of a sea at time `t`.
+    pub fn draw_sea(
+        &mut self,
+        map: &HeightMap,
+        ball: Option<&FloatingBall>,
+        t: f64,
+        waves: usize,
+    ) -> Image {
+        let p = &mut self.painter;
+        p.canvas.clear_gradient([0.36, 0.56, 0.84], [0.82, 0.88, 0.93]);
+        let n = map.nx * map.nz;
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for &y in &map.pos[1][..n] {
+            lo = lo.min(y);
+            hi = hi.max(y);
+        }
+        let span = (hi - lo).max(1e-9);
+        // Colour per vertex: deep blue in the troughs to a lighter green-blue on the crests,
+        // Lambert-lit with a sun glint.
+        let colours: Vec<Rgb> = (0..n)
+            .map(|k| {
+                let q = map.position(k);
+                let nn = [map.normal[0][k], map.normal[1][k], map.normal[2][k]];
+                let h = ((q[1] - lo) / span) as f32;
+                let base = raster::mix(SEA_DEEP, SEA_CREST, h * h);
+                let lit = p.shade(base, q, nn, 0.6, 80.0);
+                // Fresnel: grazing views reflect the sky.
+                let e = p.cam.towards_eye(q);
+                let facing = (nn[0] * e[0] + nn[1] * e[1] + nn[2] * e[2]).abs().min(1.0);
+                let f = (1.0 - facing).powi(4) as f32;
+                raster::mix(lit, SEA_SKY, 0.75 * f)
+            })
+            .collect();
+        for tri in map.triangles() {
+            p.triangle(tri.map(|k| map.position(k)), tri.map(|k| colours[k]));
+        }
+        // A faint grid over the water, about 24 lines a side, moving with the surface: it
+        // shows the swell where shading alone is flat, and the Gerstner waves' sideways motion.
+        let lw = self.line_width() * 0.6;
+        let p = &mut self.painter;
+        let stride = |n: usize| (n / 24).max(1);
+        let (si, sk) = (stride(map.nx), stride(map.nz));
+        let glow = |c: Rgb| raster::mix(c, [0.85, 0.93, 1.0], 0.22);
+        for k in (0..map.nz).step_by(sk) {
+            for i in 0..map.nx - 1 {
+                let (a, b) = (k * map.nx + i, k * map.nx + i + 1);
+                p.line(map.position(a), map.position(b), glow(colours[a]), lw);
+            }
+        }
+        for i in (0..map.nx).step_by(si) {
+            for k in 0..map.nz - 1 {
+                let (a, b) = (k * map.nx + i, (k + 1) * map.nx + i);
+                p.line(map.position(a), map.position(b), glow(colours[a]), lw);
+            }
+        }
+        let mut caption_lines = vec![format!(
+            "{}  {} wave{}  {}x{}  t = {:.3} s",
+            self.scene_name,
+            waves,
+            if waves == 1 { "" } else { "s" },
+            map.nx,
+            map.nz,
+            t
+        )];
+        let mut second = format!("surface height {:.1} .. {:.1}", lo, hi);
+        if let Some(b) = ball {
+            p.beach_ball(b.position, b.radius, b.rotation);
+            let v = b.velocity;
+            let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            second.push_str(&format!(
+                "   ball ({:.0}, {:.1}, {:.0}) speed {:.1}",
+                b.position[0], b.position[1], b.position[2], speed
+            ));
+        }
+        caption_lines.push(second);
+        let mut img = p.canvas.downsample(SUPERSAMPLE);
+        caption(&mut img, &caption_lines);
+        img
+    }
+
     fn emit(&mut self, img: Image) -> Result<(), Failure> {
         let k = self.frame;
         self.frame += 1;
@@ -295,6 +396,13 @@ impl FrameSink {
         })
     }
 }
+
+/// The sky the water reflects.
+pub const SEA_SKY: Rgb = [0.70, 0.80, 0.92];
+/// Water in the troughs.
+pub const SEA_DEEP: Rgb = [0.02, 0.16, 0.32];
+/// Water on the crests.
+pub const SEA_CREST: Rgb = [0.16, 0.50, 0.60];
 
 /// Pinned particles.
 pub const PINNED: Rgb = [1.0, 0.55, 0.12];
