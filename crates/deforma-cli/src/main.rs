@@ -1,9 +1,11 @@
 //! `deforma`: run, inspect, study, benchmark and export the deforma simulations.
 
 mod gltf;
+mod obj;
 mod output;
 mod render;
 mod run;
+mod sea;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -8,6 +8,7 @@ use deforma::goal::{GoalRecorder, GoalSim, GoalSummary};
 use deforma::scene::{Scene, SceneKind};
 
 use crate::gltf::GltfRecorder;
+use crate::obj::{FrameFormat, FrameWriter, ObjText};
 use crate::output::OutputSet;
 use crate::render::camera::Orbit;
 use crate::render::{self, FrameSink, RenderOptions};
@@ -36,6 +37,9 @@ pub struct RunArgs {
     /// Output frame rate of series.csv rows and frames: frame k is the state at time k / FPS.
     #[arg(long, default_value_t = 60.0)]
     pub fps: f64,
+    /// With --out: also write one file per output frame, DIR/frames/frame_00000.obj ...
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    pub frames: Option<FrameFormat>,
     /// Draw the run into --out, headless: PNG frames (render/frame_00000.png ...), an animated
     /// GIF (run.gif), or an MP4 (run.mp4, needs the ffmpeg program).
     #[arg(long, value_enum, value_name = "FORMAT")]
@@ -96,6 +100,11 @@ impl RunArgs {
                 ));
             }
         }
+        if self.frames.is_some() && self.out.is_none() {
+            return Err(Failure::Input(
+                "--frames obj: needs --out DIR (the frames go to DIR/frames/frame_00000.obj ...)".to_string(),
+            ));
+        }
         Ok(())
     }
 
@@ -120,10 +129,7 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
     let scene = load_scene(&args.scene, &args.set)?;
     match scene.kind() {
         SceneKind::Goal => run_goal(args, &scene),
-        SceneKind::Sea => Err(Failure::Input(format!(
-            "scene {}: sea scenes are not supported by this build yet",
-            scene.name
-        ))),
+        SceneKind::Sea => crate::sea::run_sea(args, &scene),
     }
 }
 
@@ -186,9 +192,23 @@ fn run_goal(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
             sim.cg_iterations
         );
     };
+    let mut obj_frames = match (&args.out, args.frames) {
+        (Some(dir), Some(FrameFormat::Obj)) => Some(FrameWriter::new(dir)?),
+        _ => None,
+    };
+    let obj_frame = |sim: &GoalSim, w: &mut Option<FrameWriter>| -> Result<(), Failure> {
+        if let Some(w) = w {
+            let mut obj = ObjText::new(&format!("frame {} at t = {} s (step {})", w.len(), sim.time, sim.steps));
+            obj.net(sim);
+            obj.ball(sim.ball_position(), sim.ball.radius, [1.0, 0.0, 0.0, 0.0]);
+            w.write(&obj.finish())?;
+        }
+        Ok(())
+    };
     if args.out.is_some() && frames.first() == Some(&0) {
         row(&sim, &rec, &mut series);
         picture(&sim)?;
+        obj_frame(&sim, &mut obj_frames)?;
         next = 1;
     }
     for _ in 0..steps {
@@ -197,12 +217,14 @@ fn run_goal(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
         if args.out.is_some() && next < frames.len() && sim.steps == frames[next] {
             row(&sim, &rec, &mut series);
             picture(&sim)?;
+            obj_frame(&sim, &mut obj_frames)?;
             next += 1;
         }
     }
     let summary = rec.summary(&sim, &scene.name);
     let json = serde_json::to_string(&summary).expect("summary serialises");
     let mut wrote: Vec<String> = Vec::new();
+    let mut frames_written = None;
     if let Some(dir) = &args.out {
         let mut out = OutputSet::default();
         out.add("summary.json", format!("{json}\n").into_bytes());
@@ -220,13 +242,19 @@ fn run_goal(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
             out.add("scene.glb", bytes);
         }
         out.commit(dir)?;
+        if let Some(w) = obj_frames {
+            frames_written = Some(w.commit()?);
+        }
     }
     if args.json {
         println!("{json}");
     } else {
         print_goal(scene, &sim, &summary);
         if let Some(dir) = &args.out {
-            println!("wrote {}/summary.json and series.csv", dir.display());
+            match frames_written {
+                Some(n) => println!("wrote {}/summary.json, series.csv and {n} frames in frames/", dir.display()),
+                None => println!("wrote {}/summary.json and series.csv", dir.display()),
+            }
             for w in &wrote {
                 println!("wrote {}/{w}", dir.display());
             }
