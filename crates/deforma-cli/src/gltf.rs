@@ -121,8 +121,16 @@ impl GltfRecorder {
 
     /// A recorder for a sea run: `map` gives the grid (thinned to at most
     /// [`SEA_MAX_SEGMENTS`] segments a side), `ball` the ball if there is one.
-    pub fn for_sea(map: &HeightMap, ball: Option<&FloatingBall>, scene_name: &str, fps: f64) -> GltfRecorder {
-        let (ix, iz) = (thin(map.nx, SEA_MAX_SEGMENTS), thin(map.nz, SEA_MAX_SEGMENTS));
+    pub fn for_sea(
+        map: &HeightMap,
+        ball: Option<&FloatingBall>,
+        scene_name: &str,
+        fps: f64,
+    ) -> GltfRecorder {
+        let (ix, iz) = (
+            thin(map.nx, SEA_MAX_SEGMENTS),
+            thin(map.nz, SEA_MAX_SEGMENTS),
+        );
         let mut sea_points = Vec::with_capacity(ix.len() * iz.len());
         for &k in &iz {
             for &i in &ix {
@@ -166,7 +174,8 @@ impl GltfRecorder {
         self.times.push(t as f32);
         let pts = &self.sea_points;
         let m = &mut self.meshes[0];
-        m.positions.push(pts.iter().map(|&p| f3(map.position(p))).collect());
+        m.positions
+            .push(pts.iter().map(|&p| f3(map.position(p))).collect());
         m.normals.push(
             pts.iter()
                 .map(|&p| f3([map.normal[0][p], map.normal[1][p], map.normal[2][p]]))

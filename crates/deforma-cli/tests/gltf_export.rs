@@ -310,3 +310,83 @@ fn validator_rejects_a_broken_file() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn sea_glb_passes_the_validator_and_matches_the_run() {
+    use deforma::waves::SeaSim;
+    // 0.5 s at 20 frames/s: frame k at t = k / 20 s = 10 k steps of 5 ms, k = 0..=10.
+    let dir = export(
+        "gltf-sea",
+        &["gerstner-wave", "--duration", "0.5", "--fps", "20"],
+    );
+    let file = dir.join("scene.glb");
+    if let Some((ok, report)) = validate(&file) {
+        assert!(ok, "glTF-Validator found errors:\n{report}");
+    }
+    let glb = Glb::parse(&std::fs::read(&file).unwrap());
+    let frames = 11;
+    assert_eq!(glb.json["asset"]["extras"]["frames"], frames);
+    let (sea_node, node) = glb.node("sea");
+    let prim = &glb.json["meshes"][node["mesh"].as_u64().unwrap() as usize]["primitives"][0];
+    assert_eq!(prim["mode"], 4);
+    let base = glb.floats(prim["attributes"]["POSITION"].as_u64().unwrap() as usize);
+    // The 151 x 151 map thinned to 32 segments a side: rows and columns round(k · 150 / 32).
+    let keep: Vec<usize> = (0..=32)
+        .map(|k| ((k * 150) as f64 / 32.0).round() as usize)
+        .collect();
+    assert_eq!(base.len(), keep.len() * keep.len() * 3, "vertex count");
+    let targets = prim["targets"].as_array().unwrap();
+    assert_eq!(targets.len(), frames - 1);
+    let (_, _, interp) = glb.channel_output(sea_node, "weights");
+    assert_eq!(interp, "STEP");
+
+    let scene = Scene::builtin("gerstner-wave").unwrap();
+    let mut sim = SeaSim::new(&scene).unwrap();
+    let (ball_node, _) = glb.node("ball");
+    let (_, track, _) = glb.channel_output(ball_node, "translation");
+    let track = glb.floats(track);
+    let (_, rot, _) = glb.channel_output(ball_node, "rotation");
+    let rot = glb.floats(rot);
+    assert_eq!(track.len(), frames * 3);
+    for k in 0..frames {
+        while sim.steps < 10 * k as u64 {
+            sim.step().unwrap();
+        }
+        let delta = if k == 0 {
+            vec![0.0; base.len()]
+        } else {
+            glb.floats(targets[k - 1]["POSITION"].as_u64().unwrap() as usize)
+        };
+        let mut v = 0;
+        for &kz in &keep {
+            for &ix in &keep {
+                let want = sim.map.position(kz * sim.map.nx + ix);
+                for ax in 0..3 {
+                    let got = base[3 * v + ax] + delta[3 * v + ax];
+                    // f32 of values up to 1500 units, and differences of them.
+                    assert!(
+                        (got as f64 - want[ax]).abs() < 2e-3,
+                        "frame {k} point ({ix}, {kz})"
+                    );
+                }
+                v += 1;
+            }
+        }
+        let b = sim.ball.unwrap();
+        for ax in 0..3 {
+            assert!(
+                (track[3 * k + ax] as f64 - b.position[ax]).abs() < 1e-3,
+                "ball at frame {k}"
+            );
+        }
+        // glTF (x, y, z, w) against ours [w, x, y, z], up to the sign kept for interpolation.
+        let q = [rot[4 * k + 3], rot[4 * k], rot[4 * k + 1], rot[4 * k + 2]];
+        let d: f64 = (0..4).map(|i| q[i] as f64 * b.rotation[i]).sum();
+        assert!(
+            (d.abs() - 1.0).abs() < 1e-5,
+            "ball rotation at frame {k}: {q:?} vs {:?}",
+            b.rotation
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

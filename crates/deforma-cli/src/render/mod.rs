@@ -267,7 +267,8 @@ impl FrameSink {
         waves: usize,
     ) -> Image {
         let p = &mut self.painter;
-        p.canvas.clear_gradient([0.36, 0.56, 0.84], [0.82, 0.88, 0.93]);
+        p.canvas
+            .clear_gradient([0.36, 0.56, 0.84], [0.82, 0.88, 0.93]);
         let n = map.nx * map.nz;
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for &y in &map.pos[1][..n] {
