@@ -390,3 +390,56 @@ fn sea_glb_passes_the_validator_and_matches_the_run() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn three_js_loads_and_plays_the_goal_glb() {
+    let root = repo_root();
+    let installed = root
+        .join(".ci/node_modules/three/build/three.module.js")
+        .is_file();
+    let node = Command::new("node")
+        .arg("--version")
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    if !installed || !node {
+        eprintln!("NOTICE: skipping the three.js load check: node or .ci/node_modules/three is missing (npm ci --prefix .ci)");
+        return;
+    }
+    let dir = export("gltf-three", &["goal", "--duration", "0.5", "--fps", "30"]);
+    let out = Command::new("node")
+        .arg(root.join("scripts/load-gltf-three.mjs"))
+        .arg(dir.join("scene.glb"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r: Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    let objects = r["objects"].as_array().unwrap();
+    let net = objects
+        .iter()
+        .find(|o| o["name"] == "net")
+        .expect("a net object");
+    assert_eq!(net["type"], "LineSegments");
+    assert_eq!(net["vertices"], 2 * 760);
+    assert_eq!(net["morphTargets"], 15);
+    assert!(objects
+        .iter()
+        .any(|o| o["name"] == "ball" && o["type"] == "Mesh"));
+    assert!((r["animation"]["duration"].as_f64().unwrap() - 0.5).abs() < 1e-6);
+    // Played to the end, three.js puts the ball where the run ended.
+    let summary: Value =
+        serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap();
+    for ax in 0..3 {
+        let want = summary["ball"]["position"][ax].as_f64().unwrap();
+        let got = r["ballEnd"][ax].as_f64().unwrap();
+        assert!(
+            (got - want).abs() < 1e-3,
+            "axis {ax}: three.js {got}, run {want}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -225,15 +225,15 @@ impl FrameSink {
             &mut img,
             &[
                 format!(
-                    "{}  {} {}x{}  t = {:.3} s",
+                    "{}  t = {:.3} s  {} {}x{}",
                     self.scene_name,
+                    sim.time,
                     net.layout.name(),
                     net.nx,
                     net.ny,
-                    sim.time
                 ),
                 format!(
-                    "ball z {:.1} speed {:.1}  contacts {}  broken {}/{}  deflection {:.1}",
+                    "ball z {:.1} speed {:.1}  contacts {}  broken {}/{}  defl {:.1}",
                     b[2],
                     speed,
                     sim.contacts,
@@ -315,23 +315,20 @@ impl FrameSink {
             }
         }
         let mut caption_lines = vec![format!(
-            "{}  {} wave{}  {}x{}  t = {:.3} s",
+            "{}  t = {:.3} s  {} wave{} on {}x{}",
             self.scene_name,
+            t,
             waves,
             if waves == 1 { "" } else { "s" },
             map.nx,
             map.nz,
-            t
         )];
-        let mut second = format!("surface height {:.1} .. {:.1}", lo, hi);
+        let mut second = format!("height {:.1} .. {:.1}", lo, hi);
         if let Some(b) = ball {
             p.beach_ball(b.position, b.radius, b.rotation);
             let v = b.velocity;
             let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-            second.push_str(&format!(
-                "   ball ({:.0}, {:.1}, {:.0}) speed {:.1}",
-                b.position[0], b.position[1], b.position[2], speed
-            ));
+            second.push_str(&format!("  ball y {:.1} speed {:.1}", b.position[1], speed));
         }
         caption_lines.push(second);
         let mut img = p.canvas.downsample(SUPERSAMPLE);
