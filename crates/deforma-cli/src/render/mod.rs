@@ -77,12 +77,13 @@ pub fn default_orbit(scene: &Scene) -> Orbit {
         }
         SceneKind::Sea => {
             // 0.6 of the sea's size away, but near enough that the ball stays a ball (at most
-            // 60 radii): its start is the target.
+            // 36 radii, where it is about 27 pixels across in a 360-row picture): its start is
+            // the target.
             let size = sea_size(scene);
             let mut distance = 0.6 * size[0].max(size[1]);
             let mut target = [0.0; 3];
             if let Some(b) = &scene.ball {
-                distance = distance.min(60.0 * b.radius);
+                distance = distance.min(36.0 * b.radius);
                 target = [b.position[0], 0.0, b.position[2]];
             }
             Orbit {
