@@ -11,7 +11,11 @@
 //!   nothing.
 //! - The sea is a `TRIANGLES` mesh animated the same way (positions and normals as morph
 //!   targets). To keep files small its grid is thinned to at most [`SEA_MAX_SEGMENTS`] segments
-//!   a side (every k-th row and column of the height map, the edges kept).
+//!   a side (rows and columns spread evenly over the height map, the edges kept), and its
+//!   shapes are kept at most [`SEA_MAX_FPS`] times a second (every k-th output frame, with
+//!   their own times); the ball keeps every frame.
+//! - The weights tracks are sparse accessors (zeros but for the ones), so a file grows linearly
+//!   with the frame count.
 //! - The ball is a node holding a beach-ball sphere mesh (segment colours as `COLOR_0`), with a
 //!   `translation` and a `rotation` animation, `LINEAR` between frames.
 //!
@@ -28,6 +32,9 @@ use crate::render::GOAL_BALL_TILT;
 /// The sea's exported grid has at most this many segments along each side.
 pub const SEA_MAX_SEGMENTS: usize = 32;
 
+/// The sea's exported shapes come at most this many times a second (every k-th output frame).
+pub const SEA_MAX_FPS: f64 = 30.0;
+
 const FLOAT: u32 = 5126;
 const UNSIGNED_INT: u32 = 5125;
 const ARRAY_BUFFER: u32 = 34962;
@@ -43,6 +50,19 @@ struct MovingMesh {
     normals: Vec<Vec<[f32; 3]>>,
     colour: [f32; 4],
     double_sided: bool,
+    /// Times of the frames kept (every `stride`-th frame offered).
+    times: Vec<f32>,
+    stride: usize,
+    offered: usize,
+}
+
+impl MovingMesh {
+    /// Whether the frame being offered is kept (every `stride`-th).
+    fn keeps_next(&mut self) -> bool {
+        let keep = self.offered % self.stride == 0;
+        self.offered += 1;
+        keep
+    }
 }
 
 /// The ball's track.
@@ -108,6 +128,9 @@ impl GltfRecorder {
                 normals: Vec::new(),
                 colour: [0.80, 0.87, 0.95, 1.0],
                 double_sided: false,
+                times: Vec::new(),
+                stride: 1,
+                offered: 0,
             }],
             ball: Some(BallTrack {
                 radius: sim.ball.radius,
@@ -158,6 +181,9 @@ impl GltfRecorder {
                 normals: Vec::new(),
                 colour: [0.05, 0.30, 0.45, 1.0],
                 double_sided: true,
+                times: Vec::new(),
+                stride: (fps / SEA_MAX_FPS).ceil().max(1.0) as usize,
+                offered: 0,
             }],
             ball: ball.map(|b| BallTrack {
                 radius: b.radius,
@@ -174,13 +200,16 @@ impl GltfRecorder {
         self.times.push(t as f32);
         let pts = &self.sea_points;
         let m = &mut self.meshes[0];
-        m.positions
-            .push(pts.iter().map(|&p| f3(map.position(p))).collect());
-        m.normals.push(
-            pts.iter()
-                .map(|&p| f3([map.normal[0][p], map.normal[1][p], map.normal[2][p]]))
-                .collect(),
-        );
+        if m.keeps_next() {
+            m.times.push(t as f32);
+            m.positions
+                .push(pts.iter().map(|&p| f3(map.position(p))).collect());
+            m.normals.push(
+                pts.iter()
+                    .map(|&p| f3([map.normal[0][p], map.normal[1][p], map.normal[2][p]]))
+                    .collect(),
+            );
+        }
         if let (Some(track), Some(b)) = (&mut self.ball, ball) {
             track.translation.push(f3(b.position));
             // Keep consecutive quaternions in one hemisphere, so interpolation takes the short way.
@@ -205,7 +234,11 @@ impl GltfRecorder {
             verts.push(pos(a));
             verts.push(if alive { pos(b) } else { pos(a) });
         }
-        self.meshes[0].positions.push(verts);
+        let m = &mut self.meshes[0];
+        if m.keeps_next() {
+            m.times.push(sim.time as f32);
+            m.positions.push(verts);
+        }
         if let Some(ball) = &mut self.ball {
             ball.translation.push(f3(sim.ball_position()));
             ball.rotation.push(GOAL_BALL_TILT.map(|v| v as f32));
@@ -242,6 +275,7 @@ impl GltfRecorder {
             }
             let base = &m.positions[0];
             let n = base.len();
+            let mf = m.positions.len();
             let mut attributes = serde_json::Map::new();
             attributes.insert(
                 "POSITION".into(),
@@ -257,7 +291,7 @@ impl GltfRecorder {
             let max_i = m.indices.iter().copied().max().unwrap_or(0);
             let indices = g.accessor_u32(idx_bytes, m.indices.len(), max_i, ELEMENT_ARRAY_BUFFER);
             let mut targets = Vec::new();
-            for k in 1..frames {
+            for k in 1..mf {
                 let d: Vec<[f32; 3]> = m.positions[k]
                     .iter()
                     .zip(base)
@@ -291,19 +325,37 @@ impl GltfRecorder {
             let mut mesh = json!({"name": m.name, "primitives": []});
             if !targets.is_empty() {
                 prim["targets"] = json!(targets);
-                mesh["weights"] = json!(vec![0.0; frames - 1]);
+                mesh["weights"] = json!(vec![0.0; mf - 1]);
             }
             mesh["primitives"] = json!([prim]);
             meshes.push(mesh);
             nodes.push(json!({"name": m.name, "mesh": meshes.len() - 1}));
-            if frames > 1 {
-                // One-hot weights: at frame k, target k − 1 is 1 (frame 0: all 0).
-                let mut w = vec![0f32; frames * (frames - 1)];
-                for k in 1..frames {
-                    w[k * (frames - 1) + (k - 1)] = 1.0;
-                }
-                let out = g.accessor(floats(&w), None, w.len(), "SCALAR", None);
-                samplers.push(json!({"input": time_acc, "output": out, "interpolation": "STEP"}));
+            if mf > 1 {
+                let input = if m.times == self.times {
+                    time_acc
+                } else {
+                    let (lo, hi) = (m.times[0], m.times[mf - 1]);
+                    Some(g.accessor(
+                        floats(&m.times),
+                        None,
+                        mf,
+                        "SCALAR",
+                        Some((vec![lo], vec![hi])),
+                    ))
+                };
+                // One-hot weights: at kept frame k, target k − 1 is 1 (frame 0: all 0). Stored
+                // sparse (zeros but for the ones), so they grow linearly with the frames.
+                let idx: Vec<u8> = (1..mf)
+                    .flat_map(|k| ((k * (mf - 1) + (k - 1)) as u32).to_le_bytes())
+                    .collect();
+                let ones = floats(&vec![1.0; mf - 1]);
+                let iv = g.view(&idx, None);
+                let vv = g.view(&ones, None);
+                g.accessors.push(json!({"componentType": FLOAT, "count": mf * (mf - 1), "type": "SCALAR",
+                    "sparse": {"count": mf - 1, "indices": {"bufferView": iv, "componentType": UNSIGNED_INT},
+                               "values": {"bufferView": vv}}}));
+                let out = g.accessors.len() - 1;
+                samplers.push(json!({"input": input, "output": out, "interpolation": "STEP"}));
                 channels.push(json!({"sampler": samplers.len() - 1, "target": {"node": nodes.len() - 1, "path": "weights"}}));
             }
         }

@@ -45,7 +45,8 @@ impl Glb {
         }
     }
 
-    /// The floats of a FLOAT accessor, `count × components` of them.
+    /// The floats of a FLOAT accessor, `count × components` of them (sparse ones included:
+    /// zeros, or the buffer view's values, with the sparse entries written over them).
     fn floats(&self, accessor: usize) -> Vec<f32> {
         let a = &self.json["accessors"][accessor];
         assert_eq!(a["componentType"], 5126);
@@ -55,13 +56,40 @@ impl Glb {
             "VEC4" => 4,
             t => panic!("type {t}"),
         };
-        let v = &self.json["bufferViews"][a["bufferView"].as_u64().unwrap() as usize];
-        let off = v["byteOffset"].as_u64().unwrap_or(0) as usize
-            + a["byteOffset"].as_u64().unwrap_or(0) as usize;
         let n = a["count"].as_u64().unwrap() as usize * comps;
-        (0..n)
-            .map(|k| f32::from_le_bytes(self.bin[off + 4 * k..off + 4 * k + 4].try_into().unwrap()))
-            .collect()
+        let f32s = |view: &Value, extra: usize, n: usize| -> Vec<f32> {
+            let v = &self.json["bufferViews"][view.as_u64().unwrap() as usize];
+            let off = v["byteOffset"].as_u64().unwrap_or(0) as usize + extra;
+            (0..n)
+                .map(|k| {
+                    f32::from_le_bytes(self.bin[off + 4 * k..off + 4 * k + 4].try_into().unwrap())
+                })
+                .collect()
+        };
+        let mut out = if a["bufferView"].is_null() {
+            vec![0.0; n]
+        } else {
+            f32s(
+                &a["bufferView"],
+                a["byteOffset"].as_u64().unwrap_or(0) as usize,
+                n,
+            )
+        };
+        if let Some(sp) = a.get("sparse") {
+            let count = sp["count"].as_u64().unwrap() as usize;
+            assert_eq!(sp["indices"]["componentType"], 5125);
+            let iv =
+                &self.json["bufferViews"][sp["indices"]["bufferView"].as_u64().unwrap() as usize];
+            let ioff = iv["byteOffset"].as_u64().unwrap_or(0) as usize;
+            let vals = f32s(&sp["values"]["bufferView"], 0, count * comps);
+            for k in 0..count {
+                let i = u32::from_le_bytes(
+                    self.bin[ioff + 4 * k..ioff + 4 * k + 4].try_into().unwrap(),
+                ) as usize;
+                out[i * comps..(i + 1) * comps].copy_from_slice(&vals[k * comps..(k + 1) * comps]);
+            }
+        }
+        out
     }
 
     fn node(&self, name: &str) -> (usize, &Value) {
@@ -337,8 +365,13 @@ fn sea_glb_passes_the_validator_and_matches_the_run() {
     assert_eq!(base.len(), keep.len() * keep.len() * 3, "vertex count");
     let targets = prim["targets"].as_array().unwrap();
     assert_eq!(targets.len(), frames - 1);
-    let (_, _, interp) = glb.channel_output(sea_node, "weights");
+    let (input, _, interp) = glb.channel_output(sea_node, "weights");
     assert_eq!(interp, "STEP");
+    assert_eq!(
+        glb.floats(input).len(),
+        frames,
+        "20 frames/s: every frame kept"
+    );
 
     let scene = Scene::builtin("gerstner-wave").unwrap();
     let mut sim = SeaSim::new(&scene).unwrap();
@@ -440,6 +473,41 @@ fn three_js_loads_and_plays_the_goal_glb() {
             (got - want).abs() < 1e-3,
             "axis {ax}: three.js {got}, run {want}"
         );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn sea_shapes_are_thinned_to_30_per_second() {
+    // At 60 frames/s the sea keeps every 2nd frame (≤ 30 a second), the ball every frame.
+    let dir = export(
+        "gltf-sea-60",
+        &["gerstner-wave", "--duration", "0.5", "--fps", "60"],
+    );
+    let glb = Glb::parse(&std::fs::read(dir.join("scene.glb")).unwrap());
+    assert_eq!(glb.json["asset"]["extras"]["frames"], 31);
+    let (sea_node, node) = glb.node("sea");
+    let prim = &glb.json["meshes"][node["mesh"].as_u64().unwrap() as usize]["primitives"][0];
+    assert_eq!(
+        prim["targets"].as_array().unwrap().len(),
+        15,
+        "frames 0, 2, ..., 30: 16 shapes"
+    );
+    let (input, output, _) = glb.channel_output(sea_node, "weights");
+    let times = glb.floats(input);
+    assert_eq!(times.len(), 16);
+    for (k, t) in times.iter().enumerate() {
+        assert!(
+            (*t as f64 - 2.0 * k as f64 / 60.0).abs() < 1e-6,
+            "shape {k} at {t}"
+        );
+    }
+    assert_eq!(glb.floats(output).len(), 16 * 15);
+    let (ball_node, _) = glb.node("ball");
+    let (input, _, _) = glb.channel_output(ball_node, "translation");
+    assert_eq!(glb.floats(input).len(), 31);
+    if let Some((ok, report)) = validate(&dir.join("scene.glb")) {
+        assert!(ok, "{report}");
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
