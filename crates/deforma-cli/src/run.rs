@@ -47,7 +47,7 @@ pub struct RunArgs {
     /// Picture size for --render, WIDTHxHEIGHT pixels.
     #[arg(long, value_name = "WxH", value_parser = render::parse_size, default_value = "640x360")]
     pub size: (usize, usize),
-    /// Camera for --render: AZIMUTH,ELEVATION,DISTANCE[,TX,TY,TZ] (degrees around +y from +z,
+    /// Camera for --render: `AZIMUTH,ELEVATION,DISTANCE[,TX,TY,TZ]` (degrees around +y from +z,
     /// degrees above the ground, units from the target; the target defaults to the origin).
     /// Without it each scene kind has its own view.
     #[arg(long, value_name = "A,E,D", value_parser = Orbit::parse, allow_hyphen_values = true)]
@@ -305,4 +305,3 @@ fn print_goal(scene: &Scene, sim: &GoalSim, s: &GoalSummary) {
         n.max_deflection, n.broken, n.detached, n.kinetic_energy
     );
 }
-

@@ -14,9 +14,9 @@ use deforma::waves::{HeightMap, SeaSim, SeaSummary, WaveKind};
 
 use crate::gltf::GltfRecorder;
 use crate::obj::{FrameFormat, FrameWriter, ObjText};
+use crate::output::OutputSet;
 use crate::render::FrameSink;
 use crate::run::Export;
-use crate::output::OutputSet;
 use crate::run::RunArgs;
 use crate::Failure;
 
@@ -96,8 +96,9 @@ pub fn run_sea(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
             },
             pictures: {
                 let sink = args.frame_sink(scene)?;
-                let gltf = (args.export == Some(Export::Gltf))
-                    .then(|| GltfRecorder::for_sea(&sim.map, sim.ball.as_ref(), &scene.name, args.fps));
+                let gltf = (args.export == Some(Export::Gltf)).then(|| {
+                    GltfRecorder::for_sea(&sim.map, sim.ball.as_ref(), &scene.name, args.fps)
+                });
                 (sink.is_some() || gltf.is_some()).then(|| Pictures {
                     map: sim.map.clone(),
                     sink,
@@ -138,7 +139,11 @@ pub fn run_sea(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
             }
             if let Some(g) = pics.gltf {
                 let bytes = g.to_glb();
-                wrote.push(format!("scene.glb ({} frames, {} KiB)", g.frames(), bytes.len().div_ceil(1024)));
+                wrote.push(format!(
+                    "scene.glb ({} frames, {} KiB)",
+                    g.frames(),
+                    bytes.len().div_ceil(1024)
+                ));
                 out.add("scene.glb", bytes);
             }
         }

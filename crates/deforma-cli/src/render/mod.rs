@@ -15,6 +15,7 @@ pub mod paint;
 pub mod raster;
 
 use clap::ValueEnum;
+use rayon::prelude::*;
 use deforma::goal::GoalSim;
 use deforma::scene::{Scene, SceneKind};
 use deforma::waves::{FloatingBall, HeightMap};
@@ -279,7 +280,9 @@ impl FrameSink {
         let span = (hi - lo).max(1e-9);
         // Colour per vertex: deep blue in the troughs to a lighter green-blue on the crests,
         // Lambert-lit with a sun glint.
+        let p = &*p;
         let colours: Vec<Rgb> = (0..n)
+            .into_par_iter()
             .map(|k| {
                 let q = map.position(k);
                 let nn = [map.normal[0][k], map.normal[1][k], map.normal[2][k]];
@@ -293,6 +296,7 @@ impl FrameSink {
                 raster::mix(lit, SEA_SKY, 0.75 * f)
             })
             .collect();
+        let p = &mut self.painter;
         for tri in map.triangles() {
             p.triangle(tri.map(|k| map.position(k)), tri.map(|k| colours[k]));
         }

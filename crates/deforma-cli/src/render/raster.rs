@@ -73,58 +73,98 @@ impl Canvas {
         if min_x > max_x || min_y > max_y {
             return;
         }
+        // Barycentric weights, normalised by the signed area so either winding works, are
+        // affine in the pixel position: l = gx * x + gy * y + c, stepped by gx along a row.
+        let coeff = |p: &ScreenVertex, q: &ScreenVertex| {
+            // edge(p, q, x, y) = (q.x - p.x)(y - p.y) - (q.y - p.y)(x - p.x)
+            let gx = -(q.y - p.y) * inv;
+            let gy = (q.x - p.x) * inv;
+            (gx, gy, -(gx * p.x + gy * p.y))
+        };
+        let (g0x, g0y, c0) = coeff(&b, &c);
+        let (g1x, g1y, c1) = coeff(&c, &a);
         for y in min_y..=max_y {
             let py = y as f32 + 0.5;
             let row = y as usize * self.width;
+            let px0 = min_x as f32 + 0.5;
+            let mut l0 = g0x * px0 + g0y * py + c0;
+            let mut l1 = g1x * px0 + g1y * py + c1;
             for x in min_x..=max_x {
-                let px = x as f32 + 0.5;
-                // Barycentric weights, normalised by the signed area so either winding works.
-                let l0 = edge(b.x, b.y, c.x, c.y, px, py) * inv;
-                let l1 = edge(c.x, c.y, a.x, a.y, px, py) * inv;
                 let l2 = 1.0 - l0 - l1;
-                if l0 < 0.0 || l1 < 0.0 || l2 < 0.0 {
-                    continue;
+                if l0 >= 0.0 && l1 >= 0.0 && l2 >= 0.0 {
+                    let w = l0 * a.w + l1 * b.w + l2 * c.w;
+                    let i = row + x as usize;
+                    if w > self.depth[i] {
+                        self.depth[i] = w;
+                        self.color[i] = [
+                            l0 * a.c[0] + l1 * b.c[0] + l2 * c.c[0],
+                            l0 * a.c[1] + l1 * b.c[1] + l2 * c.c[1],
+                            l0 * a.c[2] + l1 * b.c[2] + l2 * c.c[2],
+                        ];
+                    }
                 }
-                let w = l0 * a.w + l1 * b.w + l2 * c.w;
-                let i = row + x as usize;
-                if w > self.depth[i] {
-                    self.depth[i] = w;
-                    self.color[i] = [
-                        l0 * a.c[0] + l1 * b.c[0] + l2 * c.c[0],
-                        l0 * a.c[1] + l1 * b.c[1] + l2 * c.c[1],
-                        l0 * a.c[2] + l1 * b.c[2] + l2 * c.c[2],
-                    ];
-                }
+                l0 += g0x;
+                l1 += g1x;
             }
         }
     }
 
-    /// Draws a line `width` pixels wide from `a` to `b` as a screen-space quad (two
-    /// triangles), depth-tested, its ends extended by half the width so joints close.
-    /// `bias` (a fraction) pulls it towards the viewer so that it wins over a surface it lies on.
+    /// Draws a line `width` pixels wide from `a` to `b`, depth-tested, with `a`'s colour.
+    /// It walks the line's major axis one pixel at a time and fills, at each step, the run of
+    /// pixels across it whose centres lie within half the width of the line (so the cost is
+    /// its length times its width, whatever its direction), its ends extended by half the
+    /// width so joints close. Inverse depth is interpolated along it; `bias` (a fraction)
+    /// pulls it towards the viewer so that it wins over a surface it lies on.
     pub fn line(&mut self, a: ScreenVertex, b: ScreenVertex, width: f32, bias: f32) {
         let (dx, dy) = (b.x - a.x, b.y - a.y);
-        let len = (dx * dx + dy * dy).sqrt();
+        if !(dx.is_finite() && dy.is_finite()) {
+            return;
+        }
         let h = 0.5 * width;
-        let (ux, uy) = if len > 1e-6 {
-            (dx / len, dy / len)
+        let steep = dy.abs() > dx.abs();
+        // Work in (u, v): u the major axis, v the minor one.
+        let (au, av, bu, bv) = if steep {
+            (a.y, a.x, b.y, b.x)
         } else {
-            (1.0, 0.0)
+            (a.x, a.y, b.x, b.y)
         };
-        let (nx, ny) = (-uy * h, ux * h);
+        let (a, b, au, av, bu, bv) = if au <= bu {
+            (a, b, au, av, bu, bv)
+        } else {
+            (b, a, bu, bv, au, av)
+        };
+        let du = bu - au;
+        let slope = if du > 1e-6 { (bv - av) / du } else { 0.0 };
+        // Half the run across the major axis: h / cos of the line's angle to it.
+        let half = h * (1.0 + slope * slope).sqrt();
+        let (umax, vmax) = if steep {
+            (self.height, self.width)
+        } else {
+            (self.width, self.height)
+        };
+        let u0 = ((au - h).floor().max(0.0)) as i64;
+        let u1 = ((bu + h).ceil() as i64).min(umax as i64 - 1);
         let lift = 1.0 + bias;
-        let p = |v: ScreenVertex, sx: f32, sy: f32| ScreenVertex {
-            x: v.x + sx,
-            y: v.y + sy,
-            w: v.w * lift,
-            c: v.c,
-        };
-        let a0 = p(a, -ux * h + nx, -uy * h + ny);
-        let a1 = p(a, -ux * h - nx, -uy * h - ny);
-        let b0 = p(b, ux * h + nx, uy * h + ny);
-        let b1 = p(b, ux * h - nx, uy * h - ny);
-        self.triangle(a0, a1, b1);
-        self.triangle(a0, b1, b0);
+        for u in u0..=u1 {
+            let pu = u as f32 + 0.5;
+            let t = if du > 1e-6 {
+                ((pu - au) / du).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let vc = av + (pu - au) * slope;
+            let w = (a.w + (b.w - a.w) * t) * lift;
+            let v0 = ((vc - half - 0.5).ceil().max(0.0)) as i64;
+            let v1 = ((vc + half - 0.5).floor() as i64).min(vmax as i64 - 1);
+            for v in v0..=v1 {
+                let (x, y) = if steep { (v, u) } else { (u, v) };
+                let i = y as usize * self.width + x as usize;
+                if w > self.depth[i] {
+                    self.depth[i] = w;
+                    self.color[i] = a.c;
+                }
+            }
+        }
     }
 
     /// A filled disc of `radius` pixels around `v`, depth-tested at `v`'s depth.
@@ -312,6 +352,33 @@ mod tests {
         );
         let mid = cv.pixel(49, 1)[0];
         assert!((mid - 0.495).abs() < 0.01, "{mid}");
+    }
+
+    #[test]
+    fn lines_cover_their_width_in_every_direction() {
+        for (a, b) in [
+            ((2.0, 10.0), (18.0, 10.0)),
+            ((10.0, 2.0), (10.0, 18.0)),
+            ((3.0, 3.0), (17.0, 17.0)),
+        ] {
+            let mut cv = Canvas::new(20, 20);
+            cv.clear_gradient([0.0; 3], [0.0; 3]);
+            cv.line(
+                v(a.0, a.1, 1.0, [1.0; 3]),
+                v(b.0, b.1, 1.0, [1.0; 3]),
+                2.0,
+                0.0,
+            );
+            let lit = cv.color.iter().filter(|c| c[0] > 0.0).count() as f32;
+            // About length × width pixels (the ends add half a width each).
+            let len = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
+            assert!(
+                (lit - 2.0 * (len + 2.0)).abs() < 0.2 * lit,
+                "{lit} for length {len}"
+            );
+            assert_eq!(cv.pixel(10, 10), [1.0; 3]);
+            assert_eq!(cv.pixel(1, 18), [0.0; 3]);
+        }
     }
 
     #[test]
