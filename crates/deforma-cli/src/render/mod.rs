@@ -89,7 +89,8 @@ pub fn default_orbit(scene: &Scene) -> Orbit {
             }
             Orbit {
                 azimuth: 30.0,
-                elevation: 35.0,
+                // Steep enough that crests seldom hide the ball, even on a rough sea.
+                elevation: 50.0,
                 distance,
                 target,
             }
