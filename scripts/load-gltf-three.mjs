@@ -3,7 +3,10 @@
 // end, and prints one JSON object: the objects three.js built (type, name, vertex count,
 // morph target count), the animation clip (duration, tracks) and the ball's final position.
 //
-//   node scripts/load-gltf-three.mjs FILE.glb
+//   node scripts/load-gltf-three.mjs FILE.glb [X,Y,Z ...]
+//
+// With points, it also prints where the file's first camera puts each of them, in normalised
+// device coordinates (x right, y up, both -1..1 across the picture).
 //
 // three.js is looked up in .ci/node_modules (`npm ci --prefix .ci` installs it). Exit status 1
 // when three.js cannot load the file, 2 when three.js or the file is missing.
@@ -22,6 +25,7 @@ try {
   process.exit(2);
 }
 const file = process.argv[2];
+const points = process.argv.slice(3).map((p) => p.split(",").map(Number));
 if (!file) {
   console.error("usage: node scripts/load-gltf-three.mjs FILE.glb");
   process.exit(2);
@@ -62,11 +66,20 @@ new GLTFLoader().parse(
     }
     const b = gltf.scene.getObjectByName("ball");
     if (b) ball = b.position.toArray();
+    let projected = null;
+    if (gltf.cameras.length > 0 && points.length > 0) {
+      const cam = gltf.cameras[0];
+      gltf.scene.updateMatrixWorld(true);
+      cam.updateMatrixWorld(true);
+      projected = points.map((p) => new THREE.Vector3(...p).project(cam).toArray().slice(0, 2));
+    }
     console.log(
       JSON.stringify({
         objects,
         animation: clip ? { duration: clip.duration, tracks: clip.tracks.map((t) => ({ name: t.name, keys: t.times.length })) } : null,
         ballEnd: ball,
+        cameras: gltf.cameras.length,
+        projected,
       }),
     );
   },

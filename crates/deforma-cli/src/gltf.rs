@@ -19,6 +19,8 @@
 //! - The ball is a node holding a beach-ball sphere mesh (segment colours as `COLOR_0`), with a
 //!   `translation` and a `rotation` animation, `LINEAR` between frames.
 //!
+//! - A camera node `view` holds the pictures' camera (`--camera` or the scene kind's default).
+//!
 //! `asset.extras` records the scene name, the frame count and the frame rate.
 
 use serde_json::{json, Value};
@@ -26,6 +28,7 @@ use serde_json::{json, Value};
 use deforma::goal::GoalSim;
 use deforma::waves::{FloatingBall, HeightMap};
 
+use crate::render::camera::{Camera, Orbit, FOV_Y_DEG};
 use crate::render::paint::{BALL_CAP, BALL_SEGMENTS};
 use crate::render::GOAL_BALL_TILT;
 
@@ -83,6 +86,52 @@ pub struct GltfRecorder {
     springs: Vec<(usize, usize, usize, usize, usize)>,
     /// For the sea: the height-map points kept, as indices of the map.
     sea_points: Vec<usize>,
+    /// A camera node: the pictures' camera (eye, rotation as glTF x, y, z, w) and aspect ratio.
+    camera: Option<([f64; 3], [f64; 4], f64)>,
+}
+
+/// The rotation (glTF order x, y, z, w) of a node whose −z looks along `forward` with `up` up
+/// and `right` to the right (a glTF camera's convention).
+fn look_rotation(right: [f64; 3], up: [f64; 3], forward: [f64; 3]) -> [f64; 4] {
+    // Columns of the rotation matrix: the node's x, y and z axes in the world.
+    let (x, y, z) = (right, up, [-forward[0], -forward[1], -forward[2]]);
+    let (m00, m11, m22) = (x[0], y[1], z[2]);
+    let tr = m00 + m11 + m22;
+    let q = if tr > 0.0 {
+        let s = 0.5 / (tr + 1.0).sqrt();
+        [
+            (y[2] - z[1]) * s,
+            (z[0] - x[2]) * s,
+            (x[1] - y[0]) * s,
+            0.25 / s,
+        ]
+    } else if m00 > m11 && m00 > m22 {
+        let s = 2.0 * (1.0 + m00 - m11 - m22).sqrt();
+        [
+            0.25 * s,
+            (y[0] + x[1]) / s,
+            (z[0] + x[2]) / s,
+            (y[2] - z[1]) / s,
+        ]
+    } else if m11 > m22 {
+        let s = 2.0 * (1.0 + m11 - m00 - m22).sqrt();
+        [
+            (y[0] + x[1]) / s,
+            0.25 * s,
+            (z[1] + y[2]) / s,
+            (z[0] - x[2]) / s,
+        ]
+    } else {
+        let s = 2.0 * (1.0 + m22 - m00 - m11).sqrt();
+        [
+            (z[0] + x[2]) / s,
+            (z[1] + y[2]) / s,
+            0.25 * s,
+            (x[1] - y[0]) / s,
+        ]
+    };
+    let n = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+    q.map(|v| v / n)
 }
 
 /// `n` indices spread evenly over `0..len`, both ends included (all of them if `len ≤ n`).
@@ -139,6 +188,7 @@ impl GltfRecorder {
             }),
             springs,
             sea_points: Vec::new(),
+            camera: None,
         }
     }
 
@@ -192,6 +242,7 @@ impl GltfRecorder {
             }),
             springs: Vec::new(),
             sea_points,
+            camera: None,
         }
     }
 
@@ -243,6 +294,17 @@ impl GltfRecorder {
             ball.translation.push(f3(sim.ball_position()));
             ball.rotation.push(GOAL_BALL_TILT.map(|v| v as f32));
         }
+    }
+
+    /// Adds a camera node with the pictures' camera (the same orbit and field of view) for a
+    /// picture of `aspect` = width / height.
+    pub fn set_camera(&mut self, orbit: &Orbit, aspect: f64) {
+        let cam = Camera::new(orbit, 100, 100);
+        self.camera = Some((
+            cam.eye,
+            look_rotation(cam.right, cam.up, cam.forward),
+            aspect,
+        ));
     }
 
     /// Frames recorded.
@@ -392,6 +454,12 @@ impl GltfRecorder {
                 channels.push(json!({"sampler": samplers.len() - 1, "target": {"node": ball_node, "path": "rotation"}}));
             }
         }
+        let mut cameras = Vec::new();
+        if let Some((eye, rot, aspect)) = self.camera {
+            cameras.push(json!({"name": "view", "type": "perspective", "perspective": {
+                "yfov": FOV_Y_DEG.to_radians(), "aspectRatio": aspect, "znear": crate::render::camera::NEAR}}));
+            nodes.push(json!({"name": "view", "camera": 0, "translation": eye, "rotation": rot}));
+        }
         let mut root = json!({
             "asset": {"version": "2.0", "generator": concat!("deforma ", env!("CARGO_PKG_VERSION")),
                       "extras": {"scene": self.scene_name, "frames": frames, "fps": self.fps}},
@@ -404,6 +472,9 @@ impl GltfRecorder {
             "bufferViews": g.views,
             "accessors": g.accessors,
         });
+        if !cameras.is_empty() {
+            root["cameras"] = json!(cameras);
+        }
         if !channels.is_empty() {
             root["animations"] =
                 json!([{"name": "run", "samplers": samplers, "channels": channels}]);

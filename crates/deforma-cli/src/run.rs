@@ -116,10 +116,20 @@ impl RunArgs {
         let opts = RenderOptions {
             format,
             size: self.size,
-            orbit: self.camera.unwrap_or_else(|| render::default_orbit(scene)),
+            orbit: self.orbit(scene),
             fps: self.fps,
         };
         FrameSink::new(opts, scene).map(Some)
+    }
+
+    /// The camera of the pictures (and of the glTF's camera node).
+    pub fn orbit(&self, scene: &Scene) -> Orbit {
+        self.camera.unwrap_or_else(|| render::default_orbit(scene))
+    }
+
+    /// The width / height of the pictures.
+    pub fn aspect(&self) -> f64 {
+        self.size.0 as f64 / self.size.1 as f64
     }
 }
 
@@ -159,8 +169,11 @@ fn run_goal(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
         "time,ball_x,ball_y,ball_z,ball_vx,ball_vy,ball_vz,contacts,broken,kinetic_energy,deflection,max_deflection,cg_iterations\n",
     );
     let mut sink = args.frame_sink(scene)?;
-    let mut gltf = (args.export == Some(Export::Gltf))
-        .then(|| GltfRecorder::for_goal(&sim, &scene.name, args.fps));
+    let mut gltf = (args.export == Some(Export::Gltf)).then(|| {
+        let mut g = GltfRecorder::for_goal(&sim, &scene.name, args.fps);
+        g.set_camera(&args.orbit(scene), args.aspect());
+        g
+    });
     let mut picture = |sim: &GoalSim| -> Result<(), Failure> {
         if let Some(s) = sink.as_mut() {
             s.goal_frame(sim)?;

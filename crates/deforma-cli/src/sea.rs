@@ -97,7 +97,10 @@ pub fn run_sea(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
             pictures: {
                 let sink = args.frame_sink(scene)?;
                 let gltf = (args.export == Some(Export::Gltf)).then(|| {
-                    GltfRecorder::for_sea(&sim.map, sim.ball.as_ref(), &scene.name, args.fps)
+                    let mut g =
+                        GltfRecorder::for_sea(&sim.map, sim.ball.as_ref(), &scene.name, args.fps);
+                    g.set_camera(&args.orbit(scene), args.aspect());
+                    g
                 });
                 (sink.is_some() || gltf.is_some()).then(|| Pictures {
                     map: sim.map.clone(),

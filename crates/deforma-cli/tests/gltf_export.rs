@@ -439,10 +439,28 @@ fn three_js_loads_and_plays_the_goal_glb() {
         eprintln!("NOTICE: skipping the three.js load check: node or .ci/node_modules/three is missing (npm ci --prefix .ci)");
         return;
     }
-    let dir = export("gltf-three", &["goal", "--duration", "0.5", "--fps", "30"]);
+    let dir = export(
+        "gltf-three",
+        &[
+            "goal",
+            "--duration",
+            "0.5",
+            "--fps",
+            "30",
+            "--camera",
+            "35,18,950",
+        ],
+    );
+    // Points for three.js to project with the file's camera: the ball's start and two corners.
+    let points = [
+        [0.0, 0.0, 200.0],
+        [-380.0, -190.0, 0.0],
+        [380.0, 190.0, 0.0],
+    ];
     let out = Command::new("node")
         .arg(root.join("scripts/load-gltf-three.mjs"))
         .arg(dir.join("scene.glb"))
+        .args(points.iter().map(|p| format!("{},{},{}", p[0], p[1], p[2])))
         .output()
         .unwrap();
     assert!(
@@ -463,6 +481,40 @@ fn three_js_loads_and_plays_the_goal_glb() {
         .iter()
         .any(|o| o["name"] == "ball" && o["type"] == "Mesh"));
     assert!((r["animation"]["duration"].as_f64().unwrap() - 0.5).abs() < 1e-6);
+    // The camera node is the pictures' camera: the documented orbit, 40° vertical field of
+    // view, 640x360 (the default size).
+    assert_eq!(r["cameras"], 1);
+    let (a, e, d) = (35f64.to_radians(), 18f64.to_radians(), 950.0);
+    let eye = [d * e.cos() * a.sin(), d * e.sin(), d * e.cos() * a.cos()];
+    let norm = |v: [f64; 3]| {
+        let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        [v[0] / l, v[1] / l, v[2] / l]
+    };
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let fwd = norm([-eye[0], -eye[1], -eye[2]]);
+    let right = norm([-fwd[2], 0.0, fwd[0]]); // fwd × +y
+    let up = [
+        right[1] * fwd[2] - right[2] * fwd[1],
+        right[2] * fwd[0] - right[0] * fwd[2],
+        right[0] * fwd[1] - right[1] * fwd[0],
+    ];
+    let t = 20f64.to_radians().tan();
+    for (k, p) in points.iter().enumerate() {
+        let v = [p[0] - eye[0], p[1] - eye[1], p[2] - eye[2]];
+        let depth = dot(v, fwd);
+        let want = [
+            dot(v, right) / depth / (t * 640.0 / 360.0),
+            dot(v, up) / depth / t,
+        ];
+        for ax in 0..2 {
+            let got = r["projected"][k][ax].as_f64().unwrap();
+            assert!(
+                (got - want[ax]).abs() < 1e-4,
+                "point {k} axis {ax}: three.js {got}, ours {}",
+                want[ax]
+            );
+        }
+    }
     // Played to the end, three.js puts the ball where the run ended.
     let summary: Value =
         serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap();
