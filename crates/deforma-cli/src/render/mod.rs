@@ -15,10 +15,10 @@ pub mod paint;
 pub mod raster;
 
 use clap::ValueEnum;
-use rayon::prelude::*;
 use deforma::goal::GoalSim;
 use deforma::scene::{Scene, SceneKind};
 use deforma::waves::{FloatingBall, HeightMap};
+use rayon::prelude::*;
 
 use camera::{Camera, Orbit};
 use encode::{GifBuilder, Mp4Pipe};
