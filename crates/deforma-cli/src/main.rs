@@ -62,7 +62,8 @@ pub fn load_scene(spec: &str, set: &[String]) -> Result<Scene, Failure> {
     let scene = if looks_like_path {
         let text = std::fs::read_to_string(&path)
             .map_err(|e| Failure::Input(format!("cannot read scene file {spec}: {e}")))?;
-        let mut s = Scene::from_toml_with(&text, set).map_err(|e| Failure::Input(format!("{spec}: {e}")))?;
+        let mut s = Scene::from_toml_with(&text, set)
+            .map_err(|e| Failure::Input(format!("{spec}: {e}")))?;
         if !text.contains("name") {
             s.name = path
                 .file_stem()
@@ -90,7 +91,9 @@ fn main() -> ExitCode {
             }
             Ok(())
         }
-        Command::Show { scene, set } => load_scene(&scene, &set).map(|s| print!("{}", s.to_toml_string())),
+        Command::Show { scene, set } => {
+            load_scene(&scene, &set).map(|s| print!("{}", s.to_toml_string()))
+        }
         Command::Keys => {
             for (k, d) in KEYS {
                 println!("{k:<30} {d}");

@@ -20,7 +20,9 @@ impl OutputSet {
 
     /// Writes every file: first all to temporary names, then renames them all.
     pub fn commit(self, dir: &Path) -> Result<Vec<PathBuf>, Failure> {
-        let err = |p: &Path, e: std::io::Error| Failure::Runtime(format!("cannot write {}: {e}", p.display()));
+        let err = |p: &Path, e: std::io::Error| {
+            Failure::Runtime(format!("cannot write {}: {e}", p.display()))
+        };
         let mut staged = Vec::new();
         for (rel, bytes) in &self.files {
             let path = dir.join(rel);
@@ -29,7 +31,9 @@ impl OutputSet {
             }
             let tmp = path.with_file_name(format!(
                 ".{}.tmp",
-                path.file_name().map(|n| n.to_string_lossy()).unwrap_or_default()
+                path.file_name()
+                    .map(|n| n.to_string_lossy())
+                    .unwrap_or_default()
             ));
             let write = || -> std::io::Result<()> {
                 let mut f = std::fs::File::create(&tmp)?;

@@ -53,7 +53,10 @@ impl RunArgs {
     /// Checks the flags that do not depend on the scene.
     pub fn check(&self) -> Result<(), Failure> {
         if !(self.fps.is_finite() && self.fps > 0.0) {
-            return Err(Failure::Input(format!("--fps {}: must be a finite number > 0", self.fps)));
+            return Err(Failure::Input(format!(
+                "--fps {}: must be a finite number > 0",
+                self.fps
+            )));
         }
         Ok(())
     }
@@ -95,7 +98,7 @@ fn run_goal(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
     let mut rec = GoalRecorder::new(&sim);
     let frames = frame_steps(steps, sim.dt, args.fps);
     let mut series = String::from(
-        "time,ball_x,ball_y,ball_z,ball_vx,ball_vy,ball_vz,contacts,broken,kinetic_energy,deflection,max_deflection,cg_iterations\n",
+        "time,ball_x,ball_y,ball_z,ball_vx,ball_vy,ball_vz,contacts,broken,kinetic_energy,deflection,max_deflection,cg_iterations,substeps\n",
     );
     let mut next = 0usize;
     let row = |sim: &GoalSim, rec: &GoalRecorder, series: &mut String| {
@@ -103,7 +106,7 @@ fn run_goal(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
         let v = sim.ball_velocity();
         let _ = writeln!(
             series,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             sim.time,
             p[0],
             p[1],
@@ -116,15 +119,18 @@ fn run_goal(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
             sim.net_kinetic_energy(),
             sim.deflection(),
             rec.max_deflection,
-            sim.cg_iterations
+            sim.cg_iterations,
+            sim.substeps_taken
         );
     };
     if args.out.is_some() && frames.first() == Some(&0) {
         row(&sim, &rec, &mut series);
         next = 1;
     }
+    let mut stats = StepStats::default();
     for _ in 0..steps {
         sim.step()?;
+        stats.observe(&sim);
         rec.observe(&sim);
         if args.out.is_some() && next < frames.len() && sim.steps == frames[next] {
             row(&sim, &rec, &mut series);
@@ -143,6 +149,7 @@ fn run_goal(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
         println!("{json}");
     } else {
         print_goal(scene, &sim, &summary);
+        stats.print(scene, &sim);
         if let Some(dir) = &args.out {
             println!("wrote {}/summary.json and series.csv", dir.display());
         }
@@ -167,7 +174,10 @@ fn print_goal(scene: &Scene, sim: &GoalSim, s: &GoalSummary) {
         sim.integrator.name()
     );
     let contact = match b.first_contact_time {
-        Some(t) => format!("first contact at {t:.3} s, up to {} contact springs at once", b.max_contacts),
+        Some(t) => format!(
+            "first contact at {t:.3} s, up to {} contact springs at once",
+            b.max_contacts
+        ),
         None => "never touched the net".to_string(),
     };
     println!(
@@ -188,4 +198,55 @@ fn print_goal(scene: &Scene, sim: &GoalSim, s: &GoalSummary) {
         "net: max deflection {:.2}, {} springs broken, {} particles detached, kinetic energy {:.4} at the end, {rest}",
         n.max_deflection, n.broken, n.detached, n.kinetic_energy
     );
+}
+
+/// Sub-step and CG figures over a run, for the human summary.
+#[derive(Debug, Default)]
+struct StepStats {
+    min_substeps: u32,
+    max_substeps: u32,
+    max_cg: u32,
+    total_cg: u64,
+    max_residual: f64,
+    steps: u64,
+}
+
+impl StepStats {
+    fn observe(&mut self, sim: &GoalSim) {
+        let k = sim.substeps_taken;
+        self.min_substeps = if self.steps == 0 {
+            k
+        } else {
+            self.min_substeps.min(k)
+        };
+        self.max_substeps = self.max_substeps.max(k);
+        self.max_cg = self.max_cg.max(sim.cg_iterations);
+        self.total_cg += sim.cg_iterations as u64;
+        self.max_residual = self.max_residual.max(sim.cg_residual);
+        self.steps += 1;
+    }
+
+    fn print(&self, scene: &Scene, sim: &GoalSim) {
+        if self.steps == 0 {
+            return;
+        }
+        if matches!(scene.sim.substeps, deforma::scene::Substeps::Auto) {
+            println!(
+                "sub-steps: auto, {}..{} per step (last {}, stability limit {:.3e} s)",
+                self.min_substeps, self.max_substeps, sim.substeps_taken, sim.stability_limit
+            );
+        } else if self.max_substeps > 1 {
+            println!("sub-steps: {} per step", self.max_substeps);
+        }
+        if sim.integrator == deforma::scene::Integrator::ImplicitEuler {
+            println!(
+                "conjugate gradients: {:.1} iterations per step on average, {} at most, worst relative residual {:.1e} (tolerance {:e}, cap {})",
+                self.total_cg as f64 / self.steps as f64,
+                self.max_cg,
+                self.max_residual,
+                sim.cg_tolerance,
+                sim.cg_max_iterations
+            );
+        }
+    }
 }

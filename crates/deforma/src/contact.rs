@@ -1,8 +1,11 @@
 //! Ball ↔ particle contact springs (the report's collision springs): while a particle is closer
 //! to the ball's centre than the activation distance, a push-only spring joins them.
+//! With `contact.mode = "swept"`, [`Contact::sweep`] also tests the ball's sphere against every
+//! particle over the whole step (continuous collision), so that no speed tunnels through.
 
 use rayon::prelude::*;
 
+use crate::integrate::State;
 use crate::scene::{ContactConfig, ContactMode};
 use crate::Vec3s;
 
@@ -102,4 +105,131 @@ impl Contact {
         }
         count
     }
+
+    /// The swept test of `contact.mode = "swept"`: over a step of `h` that took the particles
+    /// from `x0` to `s.x` (ball last, particle `n`), each particle's path relative to the ball's
+    /// centre is taken as a straight segment, `d(t) = d0 + t Δ` for t in [0, 1], and the first
+    /// t with `|d(t)| = radius` (the sphere's surface) is its time of impact; a particle that
+    /// starts inside the sphere and approaches is hit at t = 0. Hits are resolved in order of
+    /// time (ties by index: deterministic), each with a perfectly inelastic normal impulse
+    /// (restitution 0: the particle is left moving with the ball's surface, as a net catches a
+    /// ball) when the two approach along the normal `n` at impact:
+    ///
+    /// `J = −(v_p − v_c)·n / (1/m_p + 1/M)`, `v_p += J n / m_p`, `v_c −= J n / M`,
+    ///
+    /// equal and opposite, so the momentum of ball + net is kept exactly (a pinned particle,
+    /// `1/m_p = 0`, is an immovable obstacle: the ball alone takes the impulse). Each velocity
+    /// change also moves its body over the rest of the step (`(1 − t) h Δv`), so the ball's
+    /// position at a later impact accounts for earlier ones. Returns the number of impulses.
+    ///
+    /// Between steps the particles move with the ball's surface, so none gets past it unless
+    /// the net itself opens (springs stretch or break) to let the sphere through.
+    pub fn sweep(
+        &self,
+        radius: f64,
+        x0: &Vec3s,
+        s: &mut State,
+        inv_mass: &[f64],
+        h: f64,
+        scratch: &mut SweepScratch,
+    ) -> usize {
+        let n = s.len() - 1;
+        if scratch.hit_t.len() != n {
+            scratch.hit_t = vec![f64::INFINITY; n];
+        }
+        let c0 = [x0[0][n], x0[1][n], x0[2][n]];
+        let dc = [s.x[0][n] - c0[0], s.x[1][n] - c0[1], s.x[2][n] - c0[2]];
+        let r2 = radius * radius;
+        let x1 = &s.x;
+        let time = |(p, t): (usize, &mut f64)| {
+            *t = f64::INFINITY;
+            let d0 = [x0[0][p] - c0[0], x0[1][p] - c0[1], x0[2][p] - c0[2]];
+            let dd = [
+                x1[0][p] - x0[0][p] - dc[0],
+                x1[1][p] - x0[1][p] - dc[1],
+                x1[2][p] - x0[2][p] - dc[2],
+            ];
+            let b = d0[0] * dd[0] + d0[1] * dd[1] + d0[2] * dd[2];
+            if !(b < 0.0) {
+                return; // not approaching (or no relative motion)
+            }
+            let c = d0[0] * d0[0] + d0[1] * d0[1] + d0[2] * d0[2] - r2;
+            if c <= 0.0 {
+                *t = 0.0;
+                return;
+            }
+            let a = dd[0] * dd[0] + dd[1] * dd[1] + dd[2] * dd[2];
+            let disc = b * b - a * c;
+            if disc < 0.0 {
+                return;
+            }
+            let th = (-b - disc.sqrt()) / a;
+            if th <= 1.0 {
+                *t = th.max(0.0);
+            }
+        };
+        if n >= crate::net::PARALLEL_THRESHOLD {
+            scratch.hit_t.par_iter_mut().enumerate().for_each(time);
+        } else {
+            scratch.hit_t.iter_mut().enumerate().for_each(time);
+        }
+        scratch.hits.clear();
+        for (p, &t) in scratch.hit_t.iter().enumerate() {
+            if t.is_finite() {
+                scratch.hits.push((t, p));
+            }
+        }
+        if scratch.hits.is_empty() {
+            return 0;
+        }
+        scratch
+            .hits
+            .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let wc = inv_mass[n];
+        // The ball's position along its (updated) path: at fraction `tc`, moving `uc` per unit t.
+        let (mut tc, mut cpos, mut uc) = (0.0, c0, dc);
+        let mut impulses = 0;
+        for &(t, p) in &scratch.hits {
+            for ax in 0..3 {
+                cpos[ax] += (t - tc) * uc[ax];
+            }
+            tc = t;
+            let xp = [
+                x0[0][p] + t * (s.x[0][p] - x0[0][p]),
+                x0[1][p] + t * (s.x[1][p] - x0[1][p]),
+                x0[2][p] + t * (s.x[2][p] - x0[2][p]),
+            ];
+            let d = [xp[0] - cpos[0], xp[1] - cpos[1], xp[2] - cpos[2]];
+            let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            if !(l > 0.0) {
+                continue;
+            }
+            let nn = [d[0] / l, d[1] / l, d[2] / l];
+            let vn = (0..3)
+                .map(|ax| (s.v[ax][p] - s.v[ax][n]) * nn[ax])
+                .sum::<f64>();
+            let wp = inv_mass[p];
+            if !(vn < 0.0) || wp + wc <= 0.0 {
+                continue;
+            }
+            let j = -vn / (wp + wc);
+            impulses += 1;
+            for ax in 0..3 {
+                let (dvp, dvc) = (wp * j * nn[ax], -wc * j * nn[ax]);
+                s.v[ax][p] += dvp;
+                s.v[ax][n] += dvc;
+                s.x[ax][p] += (1.0 - t) * h * dvp;
+                s.x[ax][n] += (1.0 - t) * h * dvc;
+                uc[ax] += h * dvc;
+            }
+        }
+        impulses
+    }
+}
+
+/// Buffers of [`Contact::sweep`], kept between steps.
+#[derive(Debug, Clone, Default)]
+pub struct SweepScratch {
+    hit_t: Vec<f64>,
+    hits: Vec<(f64, usize)>,
 }

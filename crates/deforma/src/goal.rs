@@ -5,12 +5,30 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::body::Ball;
-use crate::contact::Contact;
+use crate::contact::{Contact, SweepScratch};
 use crate::error::{SceneError, SimError};
-use crate::integrate::{self, Dynamics, Scratch, State};
+use crate::implicit::{ImplicitEuler, ImplicitSystem};
+use crate::integrate::{self, Dynamics, Scratch, State, StiffnessBounds};
 use crate::net::{Net, PARALLEL_THRESHOLD};
-use crate::scene::{Integrator, Scene, SceneKind, Substeps};
+use crate::scene::{ContactMode, DampingMode, Integrator, Scene, SceneKind, Substeps};
 use crate::Vec3s;
+
+/// Divergence: the kinetic energy may not exceed this many times the energy the scene ever
+/// had (see [`GoalSim::step`]).
+pub const ENERGY_FACTOR: f64 = 2.0;
+
+/// Runaway tearing is judged over this much simulated time, s.
+pub const TEAR_WINDOW: f64 = 0.1;
+
+/// Runaway tearing: at least this fraction of the initial springs broken within
+/// [`TEAR_WINDOW`] …
+pub const TEAR_FRACTION: f64 = 0.02;
+
+/// … and at least this many.
+pub const TEAR_MIN: usize = 8;
+
+/// Particles per chunk of the monitor pass (fixed: sums in a fixed order).
+const MONITOR_CHUNK: usize = 4096;
 
 /// A net hit by a ball. Particles `0..net.len()` of [`GoalSim::state`] are the net's, the last
 /// one is the ball's centre.
@@ -48,9 +66,131 @@ pub struct GoalSim {
     pub initial_springs: usize,
     /// Which side of the net's plane the ball started on: +1 or −1 (along z).
     pub start_side: f64,
-    /// Implicit-integrator CG iterations of the last step (0 for explicit integrators).
+    /// Implicit-integrator CG iterations of the last step, all its sub-steps together (0 for
+    /// explicit integrators).
     pub cg_iterations: u32,
+    /// The largest relative CG residual of the last step's sub-steps (0 for explicit ones).
+    pub cg_residual: f64,
+    /// CG stops below this relative residual (`sim.cg_tolerance`).
+    pub cg_tolerance: f64,
+    /// CG iteration cap per sub-step (`sim.cg_max_iterations`).
+    pub cg_max_iterations: u32,
+    /// Sub-steps the last step took (the count `sim.substeps = "auto"` chose, or the fixed one).
+    pub substeps_taken: u32,
+    /// The estimated stability limit of the integrator at the last step, s (a sub-step above it
+    /// is unstable; `inf` for implicit Euler): see [`integrate::stable_step`].
+    pub stability_limit: f64,
+    /// Swept-contact impulses of the last step (`contact.mode = "swept"`).
+    pub impulses: usize,
+    /// The horizon of the explicit-Euler growth budget, s (`sim.duration`).
+    pub horizon: f64,
     scratch: Scratch,
+    implicit: ImplicitEuler,
+    sweep: SweepScratch,
+    /// Positions at the start of the present sub-step (swept contact).
+    x_prev: Vec3s,
+    /// Positions at the start of the run (work of gravity).
+    x_start: Vec3s,
+    /// Kinetic plus elastic energy at the start.
+    energy0: f64,
+    /// Smallest energy worth telling from rest (see [`GoalSim::step`]).
+    energy_floor: f64,
+    /// Springs broken in each of the last steps (a ring of [`TEAR_WINDOW`] / dt entries).
+    tear_ring: Vec<u32>,
+    tear_pos: usize,
+    tear_sum: usize,
+    /// Most and fewest (≥ 1) live springs at a free particle.
+    deg_max: u32,
+    deg_min: u32,
+    /// Upper bound of the largest eigenvalue of the net's graph Laplacian (see
+    /// [`laplacian_bound`]).
+    lambda_l: f64,
+    /// The last monitor pass (at the present state).
+    monitor: Monitor,
+    /// Partial results of the monitor pass, one per chunk.
+    monitor_parts: Vec<Monitor>,
+}
+
+/// An upper bound of the largest eigenvalue of the graph Laplacian of `net`'s springs (every
+/// spring weight 1). On the infinite grid the Laplacian of the offsets `o_f = (di, dj)` acts on
+/// the wave `e^{i θ·(i, j)}` as `σ(θ) = Σ_f 2 (1 − cos(θ·o_f))`; a finite grid with its
+/// border pinned or free is a restriction of it (a Rayleigh quotient of the restriction is one
+/// of the whole), and broken springs only lower it (L_torn ≤ L), so `max σ` bounds every
+/// eigenvalue at every step. The maximum is found on a grid of θ in steps of π/180 (σ''s
+/// magnitude is at most `Σ 2|o_f|²`, which bounds the grid's miss) and returned with that
+/// margin. Structural: 8; structural-shear: 12 (Gershgorin says 16).
+pub fn laplacian_bound(net: &Net) -> f64 {
+    let offs: Vec<(f64, f64)> = net
+        .families
+        .iter()
+        .map(|f| (f.di as f64, f.dj as f64))
+        .collect();
+    let curv: f64 = offs.iter().map(|(a, b)| 2.0 * (a * a + b * b)).sum();
+    let steps = 180;
+    let d = std::f64::consts::PI / steps as f64;
+    let mut best = 0.0f64;
+    for a in 0..=steps {
+        for b in 0..=2 * steps {
+            let (tx, ty) = (a as f64 * d, b as f64 * d - std::f64::consts::PI);
+            let s: f64 = offs
+                .iter()
+                .map(|(di, dj)| 2.0 * (1.0 - (tx * di + ty * dj).cos()))
+                .sum();
+            best = best.max(s);
+        }
+    }
+    // The grid point nearest the maximum is within d/√2 of it; there the gradient is 0, so
+    // σ falls short by at most curv × (d/√2)² / 2.
+    best + curv * d * d / 4.0
+}
+
+/// One pass over the state: what the divergence check and the stability estimate need.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Monitor {
+    /// First non-finite particle.
+    nonfinite: Option<usize>,
+    /// Kinetic energy, net and ball.
+    kinetic: f64,
+    /// Work done by gravity since the start, Σ m g·(x − x_start).
+    gravity_work: f64,
+    /// Fastest net particle: speed², index.
+    vmax2: f64,
+    fastest: usize,
+    /// Bounding box of the net's particles.
+    lo: [f64; 3],
+    hi: [f64; 3],
+}
+
+impl Default for Monitor {
+    fn default() -> Self {
+        Monitor {
+            nonfinite: None,
+            kinetic: 0.0,
+            gravity_work: 0.0,
+            vmax2: 0.0,
+            fastest: 0,
+            lo: [f64::INFINITY; 3],
+            hi: [f64::NEG_INFINITY; 3],
+        }
+    }
+}
+
+impl Monitor {
+    fn merge(&mut self, o: &Monitor) {
+        if self.nonfinite.is_none() {
+            self.nonfinite = o.nonfinite;
+        }
+        self.kinetic += o.kinetic;
+        self.gravity_work += o.gravity_work;
+        if o.vmax2 > self.vmax2 {
+            self.vmax2 = o.vmax2;
+            self.fastest = o.fastest;
+        }
+        for a in 0..3 {
+            self.lo[a] = self.lo[a].min(o.lo[a]);
+            self.hi[a] = self.hi[a].max(o.hi[a]);
+        }
+    }
 }
 
 /// What one step did.
@@ -127,6 +267,10 @@ impl GoalSim {
             .collect();
         inv_mass.push(1.0 / ball.mass);
         let initial_springs = net.live_springs();
+        let window = ((TEAR_WINDOW / scene.sim.dt).ceil() as usize).clamp(1, 1_000_000);
+        let smin = net.spacing[0].min(net.spacing[1]);
+        let x_start = state.x.clone();
+        let n_all = n + 1;
         Ok(GoalSim {
             contact: Contact::new(&scene.contact_or_default()),
             gravity: scene.gravity,
@@ -143,10 +287,109 @@ impl GoalSim {
             initial_springs,
             start_side: 1.0,
             cg_iterations: 0,
-            scratch: Scratch::new(n + 1),
+            cg_residual: 0.0,
+            cg_tolerance: scene.sim.cg_tolerance,
+            cg_max_iterations: scene.sim.cg_max_iterations,
+            substeps_taken: 0,
+            stability_limit: f64::INFINITY,
+            impulses: 0,
+            horizon: scene.sim.duration,
+            scratch: Scratch::new(n_all),
+            implicit: ImplicitEuler::default(),
+            sweep: SweepScratch::default(),
+            x_prev: integrate::zeros3(n_all),
+            x_start,
+            energy0: 0.0,
+            // One spring stretched by a thousandth of the spacing: motion below is rest.
+            energy_floor: 0.5 * net.stiffness * (1e-3 * smin).powi(2),
+            tear_ring: vec![0; window],
+            tear_pos: 0,
+            tear_sum: 0,
+            deg_max: 0,
+            deg_min: 0,
+            lambda_l: laplacian_bound(&net),
+            monitor: Monitor::default(),
+            monitor_parts: vec![Monitor::default(); n_all.div_ceil(MONITOR_CHUNK)],
             net,
             ball,
-        })
+        }
+        .started())
+    }
+
+    /// Finishes construction: degrees, the first monitor pass, the initial energy.
+    fn started(mut self) -> GoalSim {
+        self.update_degrees();
+        self.monitor = self.scan();
+        self.energy0 = self.net_kinetic_energy()
+            + self.ball_kinetic_energy()
+            + self.spring_energy()
+            + self.contact_energy();
+        self
+    }
+
+    /// Recomputes the most and fewest live springs at a free particle.
+    fn update_degrees(&mut self) {
+        let mut deg = vec![0u32; self.net.len()];
+        self.net.for_each_spring(|a, b, _| {
+            deg[a] += 1;
+            deg[b] += 1;
+        });
+        let free = deg
+            .iter()
+            .zip(&self.net.pinned)
+            .filter(|(_, &p)| !p)
+            .map(|(&d, _)| d);
+        self.deg_max = free.clone().max().unwrap_or(0);
+        self.deg_min = free.filter(|&d| d > 0).min().unwrap_or(0);
+    }
+
+    /// Bounds on the stiffness and damping at the present state (see [`StiffnessBounds`]).
+    /// With λ_L ≥ λ_max of the net's graph Laplacian L ([`laplacian_bound`], or Gershgorin's
+    /// 2 × the most springs at a particle if smaller): each spring's stiffness block is ≤ k I
+    /// (its definite part; see [`crate::implicit`]) so `K_net ≤ k L ⊗ I`, and each damping
+    /// block is ≤ kd I so `D ≤ kd L ⊗ I`; hence `ω² ≤ k λ_L / m + ω_c²` and `γ ≤ kd λ_L / m`,
+    /// with ω_c² the contact springs' Gershgorin bound (`k_c/m + k_c/√(mM)` on a particle's
+    /// row, `n_c (k_c/M + k_c/√(mM))` on the ball's, n_c the contacts of the last step).
+    /// The contact spring counts when the ball can reach a particle within the next step: its
+    /// centre is within the activation distance of the net's bounding box, grown by how far
+    /// the ball and the fastest particle travel in `dt`.
+    pub fn stiffness_bounds(&self) -> StiffnessBounds {
+        let m = self.net.node_mass;
+        let big_m = self.ball.mass;
+        let (k, kd) = (self.net.stiffness, self.net.damping);
+        let mon = &self.monitor;
+        let c = self.ball_position();
+        let vb = self.ball_velocity();
+        let reach = self.contact.activation_distance
+            + self.dt * ((vb[0] * vb[0] + vb[1] * vb[1] + vb[2] * vb[2]).sqrt() + mon.vmax2.sqrt());
+        let gap2: f64 = (0..3)
+            .map(|a| {
+                let g = (mon.lo[a] - c[a]).max(c[a] - mon.hi[a]).max(0.0);
+                g * g
+            })
+            .sum();
+        let near = gap2 <= reach * reach || self.contacts > 0;
+        let kc = if near { self.contact.stiffness } else { 0.0 };
+        let nc = self.contacts.max(1) as f64;
+        let (lam, dmin) = (
+            self.lambda_l.min(2.0 * self.deg_max as f64),
+            self.deg_min as f64,
+        );
+        let cross = kc / (m * big_m).sqrt();
+        let omega2 = k * lam / m + (kc / m + cross).max(nc * (kc / big_m + cross));
+        let gamma = kd * lam / m;
+        let min_damping_ratio =
+            if kd > 0.0 && self.net.damping_mode == DampingMode::Relative && dmin > 0.0 {
+                kd * dmin / (k * dmin + kc)
+            } else {
+                0.0
+            };
+        StiffnessBounds {
+            omega2,
+            gamma,
+            min_damping_ratio,
+            horizon: self.horizon,
+        }
     }
 
     /// Index of the ball in [`GoalSim::state`].
@@ -165,30 +408,98 @@ impl GoalSim {
     }
 
     /// One step of `dt`:
-    /// 1. gather forces: springs, damping, contact springs, gravity;
-    /// 2. integrate with the chosen integrator (over the sub-steps);
-    /// 3. tear: springs over the break force are removed in one deferred pass;
-    /// 4. check: a non-finite position or velocity stops the run with an error.
+    /// 1. the sub-step count: the fixed `sim.substeps`, or for `"auto"` the fewest that keep
+    ///    the integrator below its stability limit ([`integrate::auto_substeps`] on
+    ///    [`GoalSim::stiffness_bounds`]); then, for each sub-step of `h = dt / count`:
+    /// 2. forces and integration: springs, damping, contact springs, gravity, with the chosen
+    ///    integrator (implicit Euler: [`crate::implicit`]);
+    /// 3. with `contact.mode = "swept"`, the swept ball-versus-particle test over the sub-step
+    ///    ([`Contact::sweep`]);
+    /// 4. tear: springs over the break force are removed in one deferred pass;
+    ///
+    /// and then
+    /// 5. check: the run stops with an error naming the step when
+    ///    - a position or velocity is not finite ([`SimError::NonFinite`]);
+    ///    - the kinetic energy exceeds [`ENERGY_FACTOR`] × the energy the scene ever had
+    ///      ([`SimError::Diverged`]). Springs, contacts and damping cannot add energy and pins
+    ///      do no work, so physically `kinetic + elastic ≤ E0 + W_g(t)`, with E0 the kinetic
+    ///      and elastic energy at the start and `W_g = Σ m g·(x − x_start)` the work gravity
+    ///      has done (exact for uniform gravity). Any particle faster than
+    ///      `√(2 · factor · (E0 + W_g) / m)` breaks the same bound, which is what a local
+    ///      blow-up shows first; the message names the fastest particle;
+    ///    - runaway tearing ([`SimError::Diverged`]): at least [`TEAR_FRACTION`] of the
+    ///      springs (and [`TEAR_MIN`]) broke within the last [`TEAR_WINDOW`] while the
+    ///      sub-step is above the integrator's estimated stability limit
+    ///      ([`GoalSim::stability_limit`]). An unstable mode of a tearable net does not reach
+    ///      NaN: it grows until its springs snap, which removes it. So many springs broke,
+    ///      with the integrator past its limit, is the instability's signature; below the
+    ///      limit the same tearing is the physics (a hard hit), and is let be.
     pub fn step(&mut self) -> Result<StepInfo, SimError> {
+        let bounds = self.stiffness_bounds();
+        self.stability_limit = integrate::stable_step(self.integrator, &bounds);
         let subs = match self.substeps {
             Substeps::Fixed(k) => k.max(1),
-            Substeps::Auto => 1,
+            Substeps::Auto => integrate::auto_substeps(self.integrator, self.dt, &bounds),
         };
+        self.substeps_taken = subs;
         let h = self.dt / subs as f64;
         let mut info = StepInfo::default();
+        self.cg_iterations = 0;
+        self.cg_residual = 0.0;
+        self.impulses = 0;
         for _ in 0..subs {
+            let swept = self.contact.mode == ContactMode::Swept;
+            if swept {
+                for (d, s) in self.x_prev.iter_mut().zip(&self.state.x) {
+                    d.copy_from_slice(s);
+                }
+            }
             self.integrate(h);
+            if swept {
+                self.impulses += self.contact.sweep(
+                    self.ball.radius,
+                    &self.x_prev,
+                    &mut self.state,
+                    &self.inv_mass,
+                    h,
+                    &mut self.sweep,
+                );
+            }
             info.contacts = info.contacts.max(self.contacts);
-            info.broken += self.tear();
+            let broke = self.tear();
+            if broke > 0 {
+                self.update_degrees();
+            }
+            info.broken += broke;
         }
         self.steps += 1;
         self.time = self.steps as f64 * self.dt;
-        self.check()?;
+        self.tear_sum -= self.tear_ring[self.tear_pos] as usize;
+        self.tear_ring[self.tear_pos] = info.broken.min(u32::MAX as usize) as u32;
+        self.tear_sum += info.broken;
+        self.tear_pos = (self.tear_pos + 1) % self.tear_ring.len();
+        self.monitor = self.scan();
+        self.check(h)?;
         Ok(info)
     }
 
     /// Stages 1 and 2: forces and integration over `h`.
     fn integrate(&mut self, h: f64) {
+        if self.integrator == Integrator::ImplicitEuler {
+            let sys = ImplicitSystem {
+                net: &self.net,
+                contact: &self.contact,
+                inv_mass: &self.inv_mass,
+                gravity: self.gravity,
+                tolerance: self.cg_tolerance,
+                max_iterations: self.cg_max_iterations,
+            };
+            let r = self.implicit.step(&sys, &mut self.state, h);
+            self.cg_iterations += r.iterations;
+            self.cg_residual = self.cg_residual.max(r.relative_residual);
+            self.contacts = r.contacts;
+            return;
+        }
         let mut d = GoalDynamics {
             net: &self.net,
             contact: &self.contact,
@@ -196,38 +507,162 @@ impl GoalSim {
             gravity: self.gravity,
             contacts: 0,
         };
-        integrate::step(self.integrator, &mut self.state, h, &mut self.scratch, &mut d);
+        integrate::step(
+            self.integrator,
+            &mut self.state,
+            h,
+            &mut self.scratch,
+            &mut d,
+        );
         self.contacts = d.contacts;
     }
 
-    /// Stage 3: tearing.
+    /// Stage 4: tearing.
     fn tear(&mut self) -> usize {
         let k = self.net.tear(&self.state.x);
         self.broken += k;
         k
     }
 
-    /// Stage 4: the state must stay finite.
-    fn check(&self) -> Result<(), SimError> {
+    /// One pass over the state (see [`Monitor`]), in fixed chunks.
+    fn scan(&mut self) -> Monitor {
         let n = self.net.len();
-        for (what, arrays) in [("position", &self.state.x), ("velocity", &self.state.v)] {
-            for arr in arrays.iter() {
-                if let Some(p) = arr.iter().position(|v| !v.is_finite()) {
-                    let who = if p == n {
-                        "the ball's".to_string()
-                    } else {
-                        format!("particle {p} (i {}, j {})", p % self.net.nx, p / self.net.nx)
-                    };
-                    return Err(SimError::NonFinite {
-                        step: self.steps,
-                        time: self.time,
-                        what: format!("{who} {what}"),
-                        value: format!("{:?}", arrays.iter().map(|a| a[p]).collect::<Vec<_>>()),
-                        dt: self.dt,
-                        integrator: self.integrator.name().to_string(),
-                    });
+        let n_all = n + 1;
+        let (x, v, x0) = (&self.state.x, &self.state.v, &self.x_start);
+        let g = self.gravity;
+        let (inv_mass, m_node, m_ball) = (&self.inv_mass, self.net.node_mass, self.ball.mass);
+        let chunk = |c: usize, out: &mut Monitor| {
+            let mut m = Monitor::default();
+            for p in c * MONITOR_CHUNK..((c + 1) * MONITOR_CHUNK).min(n_all) {
+                let (px, pv) = ([x[0][p], x[1][p], x[2][p]], [v[0][p], v[1][p], v[2][p]]);
+                if m.nonfinite.is_none() && !px.iter().chain(&pv).all(|u| u.is_finite()) {
+                    m.nonfinite = Some(p);
+                }
+                let mass = if p == n {
+                    m_ball
+                } else if inv_mass[p] > 0.0 {
+                    m_node
+                } else {
+                    0.0
+                };
+                let v2 = pv[0] * pv[0] + pv[1] * pv[1] + pv[2] * pv[2];
+                m.kinetic += 0.5 * mass * v2;
+                m.gravity_work += mass * (0..3).map(|a| g[a] * (px[a] - x0[a][p])).sum::<f64>();
+                if p < n {
+                    if v2 > m.vmax2 {
+                        m.vmax2 = v2;
+                        m.fastest = p;
+                    }
+                    for a in 0..3 {
+                        m.lo[a] = m.lo[a].min(px[a]);
+                        m.hi[a] = m.hi[a].max(px[a]);
+                    }
                 }
             }
+            *out = m;
+        };
+        let parts = &mut self.monitor_parts;
+        if n_all >= PARALLEL_THRESHOLD {
+            parts
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(c, o)| chunk(c, o));
+        } else {
+            parts.iter_mut().enumerate().for_each(|(c, o)| chunk(c, o));
+        }
+        let mut total = Monitor::default();
+        for p in parts.iter() {
+            total.merge(p);
+        }
+        total
+    }
+
+    fn who(&self, p: usize) -> String {
+        if p == self.net.len() {
+            "the ball".to_string()
+        } else {
+            format!(
+                "particle {p} (i {}, j {})",
+                p % self.net.nx,
+                p / self.net.nx
+            )
+        }
+    }
+
+    fn diverged(&self, what: String) -> SimError {
+        SimError::Diverged {
+            step: self.steps,
+            time: self.time,
+            what,
+            dt: self.dt,
+            integrator: self.integrator.name().to_string(),
+        }
+    }
+
+    /// How the (sub-)step compares with the integrator's stability limit, for messages.
+    fn limit_note(&self, h: f64) -> String {
+        if h > self.stability_limit {
+            format!(
+                "; the (sub-)step {h:e} s is above the estimated stability limit {:.3e} s of {} for this net",
+                self.stability_limit,
+                self.integrator.name()
+            )
+        } else {
+            String::new()
+        }
+    }
+
+    /// Stage 5: the checks of [`GoalSim::step`].
+    fn check(&self, h: f64) -> Result<(), SimError> {
+        let mon = &self.monitor;
+        if let Some(p) = mon.nonfinite {
+            let (x, v) = (self.state.position(p), self.state.velocity(p));
+            let (what, value) = if x.iter().all(|u| u.is_finite()) {
+                ("velocity", v)
+            } else {
+                ("position", x)
+            };
+            return Err(SimError::NonFinite {
+                step: self.steps,
+                time: self.time,
+                what: format!("{} {what}", self.who(p)),
+                value: format!("{value:?}"),
+                dt: self.dt,
+                integrator: self.integrator.name().to_string(),
+            });
+        }
+        let avail = (self.energy0 + mon.gravity_work).max(0.0);
+        let bound = ENERGY_FACTOR * avail + self.energy_floor;
+        if mon.kinetic > bound {
+            let vmax = mon.vmax2.sqrt();
+            let vlim = (2.0 * bound / self.net.node_mass).sqrt();
+            return Err(self.diverged(format!(
+                "the kinetic energy {:.4e} exceeds {ENERGY_FACTOR} x the energy the scene ever had \
+                 ({:.4e}: {:.4e} at the start plus {:.4e} of work by gravity), which springs, \
+                 damping and contacts cannot create; the fastest, {}, moves at {vmax:.4e} units/s \
+                 (energy allows at most {vlim:.4e}){}",
+                mon.kinetic,
+                avail,
+                self.energy0,
+                mon.gravity_work,
+                self.who(mon.fastest),
+                self.limit_note(h)
+            )));
+        }
+        let tear_limit =
+            ((TEAR_FRACTION * self.initial_springs as f64).ceil() as usize).max(TEAR_MIN);
+        if self.tear_sum >= tear_limit && h > self.stability_limit {
+            let window = self.tear_ring.len().min(self.steps as usize) as f64 * self.dt;
+            return Err(self.diverged(format!(
+                "runaway tearing: {} springs broke in the last {window:.3} s (of {} at the start) \
+                 while the (sub-)step {h:e} s is above the estimated stability limit {:.3e} s of \
+                 {} for this net, so the tearing is the integrator's instability, not the \
+                 physics",
+                self.tear_sum,
+                self.initial_springs,
+                self.stability_limit,
+                self.integrator.name()
+            )));
         }
         Ok(())
     }
@@ -299,11 +734,21 @@ impl GoalSim {
         let g = self.gravity;
         let mut pot = 0.0;
         for p in 0..=n {
-            let m = if p == n { self.ball.mass } else if self.inv_mass[p] > 0.0 { self.net.node_mass } else { 0.0 };
+            let m = if p == n {
+                self.ball.mass
+            } else if self.inv_mass[p] > 0.0 {
+                self.net.node_mass
+            } else {
+                0.0
+            };
             let x = self.state.position(p);
             pot -= m * (g[0] * x[0] + g[1] * x[1] + g[2] * x[2]);
         }
-        self.net_kinetic_energy() + self.ball_kinetic_energy() + self.spring_energy() + self.contact_energy() + pot
+        self.net_kinetic_energy()
+            + self.ball_kinetic_energy()
+            + self.spring_energy()
+            + self.contact_energy()
+            + pot
     }
 
     /// Total linear momentum of net and ball.
@@ -311,7 +756,11 @@ impl GoalSim {
         let n = self.net.len();
         let mut p = [0.0; 3];
         for i in 0..=n {
-            let m = if i == n { self.ball.mass } else { self.net.node_mass };
+            let m = if i == n {
+                self.ball.mass
+            } else {
+                self.net.node_mass
+            };
             for a in 0..3 {
                 p[a] += m * self.state.v[a][i];
             }

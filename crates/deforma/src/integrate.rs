@@ -122,7 +122,13 @@ fn copy3(dst: &mut Vec3s, src: &Vec3s) {
 /// Advances `s` by `dt` with an explicit integrator. `ImplicitEuler` is not handled here (it
 /// needs the Jacobians of the forces; see [`crate::implicit`]); passing it is a logic error and
 /// falls back to symplectic Euler.
-pub fn step(integrator: Integrator, s: &mut State, dt: f64, scratch: &mut Scratch, dyn_: &mut impl Dynamics) {
+pub fn step(
+    integrator: Integrator,
+    s: &mut State,
+    dt: f64,
+    scratch: &mut Scratch,
+    dyn_: &mut impl Dynamics,
+) {
     let n = s.len();
     if scratch.a[0].len() != n {
         scratch.a = zeros3(n);
@@ -170,5 +176,235 @@ pub fn step(integrator: Integrator, s: &mut State, dt: f64, scratch: &mut Scratc
                 axpy(&mut s.v, w, &a[k]);
             }
         }
+    }
+}
+
+/// Bounds on how stiff and how damped a mass–spring system is at one step, from which
+/// [`stable_step`] gives the largest step an explicit integrator can take.
+///
+/// Linearised about the present state, a mass–spring system is `M ẍ = −K x − D ẋ` with `K`
+/// (stiffness) and `D` (damping) symmetric positive semi-definite. In the modes that `M⁻¹K`
+/// and `M⁻¹D` share (exactly so for a uniform net with relative damping, where both are
+/// multiples of the graph Laplacian), each mode is `ẍ = −ω² x − γ ẋ`, and its eigenvalues
+/// are `μ = (−γ ± √(γ² − 4ω²)) / 2`. The fields bound the worst modes:
+/// - `omega2 ≥ λ_max(M⁻¹K)` and `gamma ≥ λ_max(M⁻¹D)` by Gershgorin's theorem on
+///   `M^{-1/2} K M^{-1/2}`: a row's diagonal plus its off-diagonal magnitudes. For a particle
+///   of mass m with springs of stiffness k_s (each 3×3 block has norm ≤ k_s, since the
+///   definite part `k (u uᵀ + max(0, 1 − L/l)(I − u uᵀ))` has eigenvalues k and
+///   k·max(0, 1 − L/l) ≤ k) that row sum is `2 Σ k_s / m`, the contact spring adding
+///   `k_c / m + k_c / √(m M)`; the damping blocks (`kd I` or `kd u uᵀ`) give `2 Σ kd / m`.
+/// - `min_damping_ratio ≤ γ/ω²` over the oscillating (under-damped) modes: the quantity that
+///   decides explicit Euler (see [`stable_step`]). With relative damping a particle with s
+///   springs and a contact spring has row sums `kd s / m` and `(k s + k_c) / m`, whose ratio
+///   is smallest at the fewest springs; with axial damping (sideways swing undamped) or
+///   `kd = 0` it is 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StiffnessBounds {
+    /// Upper bound of ω² = λ_max(M⁻¹K), 1/s².
+    pub omega2: f64,
+    /// Upper bound of γ = λ_max(M⁻¹D), 1/s.
+    pub gamma: f64,
+    /// Lower bound of γ/ω² over the under-damped modes, s (0: some mode is undamped).
+    pub min_damping_ratio: f64,
+    /// Time over which explicit Euler's growth of undamped modes is budgeted, s (the run's
+    /// duration).
+    pub horizon: f64,
+}
+
+/// The fraction of the stability limit that `sim.substeps = "auto"` aims at (the bounds are
+/// estimates: a margin keeps the step clear of the limit).
+pub const AUTO_SAFETY: f64 = 0.9;
+
+/// The most sub-steps `"auto"` chooses per step (the largest fixed count a scene may ask).
+pub const MAX_AUTO_SUBSTEPS: u32 = 1_000_000;
+
+/// Energy gain that `"auto"` allows explicit Euler's undamped modes over the horizon: 5 %.
+pub const EXPLICIT_EULER_GROWTH: f64 = 1.05;
+
+/// The largest step `h` at which `integrator` stays stable on a system with bounds `b`
+/// (without margin; `f64::INFINITY` when nothing limits it). Derivations, per mode
+/// `ẍ = −ω² x − γ ẋ` (see [`StiffnessBounds`]):
+/// - **symplectic Euler** (`v' = v + h a(x, v)`, `x' = x + h v'`): the step matrix has
+///   determinant `1 − hγ` and trace `2 − hγ − h²ω²`; both roots lie in the unit disk
+///   (Jury's conditions `|det| ≤ 1`, `|tr| ≤ 1 + det`) iff `h²ω² + 2hγ ≤ 4`, i.e.
+///   `h ≤ 4 / (γ + √(γ² + 4ω²))` (for γ = 0 the familiar `h ≤ 2/ω`).
+/// - **explicit Euler** (`y' = (1 + hμ) y`): an over-damped mode (μ real, |μ| ≤ γ) needs
+///   `h ≤ 2/γ`; an under-damped one has `|1 + hμ|² = 1 − hγ + h²ω²`, ≤ 1 iff `h ≤ γ/ω²`.
+///   So `h ≤ min(2/γ_max, min γ/ω²)`. An undamped mode (γ = 0) grows at any h: its energy is
+///   multiplied by `1 + h²ω²` per step, `≈ exp(h ω² T)` over a time T; there the bound is
+///   the step that keeps that gain below [`EXPLICIT_EULER_GROWTH`] over `horizon`:
+///   `h ≤ ln(1.05) / (ω² T)`. The limit is `min(2/γ, max(min γ/ω², that))`.
+/// - **RK4**: its stability polynomial `1 + z + z²/2 + z³/6 + z⁴/24` has modulus ≤ 1 on the
+///   closed left half-disk of radius 2.5 (checked in this module's tests), and every μ has
+///   `|μ| ≤ max(ω, γ)`, so `h ≤ 2.5 / max(ω, γ)`.
+/// - **implicit Euler**: unconditionally stable on the linearised system: `INFINITY`.
+pub fn stable_step(integrator: Integrator, b: &StiffnessBounds) -> f64 {
+    let (w2, g) = (b.omega2.max(0.0), b.gamma.max(0.0));
+    match integrator {
+        Integrator::ImplicitEuler => f64::INFINITY,
+        Integrator::SymplecticEuler => {
+            let den = g + (g * g + 4.0 * w2).sqrt();
+            if den > 0.0 {
+                4.0 / den
+            } else {
+                f64::INFINITY
+            }
+        }
+        Integrator::Rk4 => {
+            let m = w2.sqrt().max(g);
+            if m > 0.0 {
+                2.5 / m
+            } else {
+                f64::INFINITY
+            }
+        }
+        Integrator::ExplicitEuler => {
+            let over = if g > 0.0 { 2.0 / g } else { f64::INFINITY };
+            if w2 <= 0.0 {
+                return over;
+            }
+            let growth = EXPLICIT_EULER_GROWTH.ln() / (w2 * b.horizon.max(f64::MIN_POSITIVE));
+            over.min(b.min_damping_ratio.max(growth))
+        }
+    }
+}
+
+/// The sub-step count `sim.substeps = "auto"` takes for a step of `dt`: the fewest that
+/// keep each sub-step at or below [`AUTO_SAFETY`] × [`stable_step`], at least 1 and at most
+/// [`MAX_AUTO_SUBSTEPS`].
+pub fn auto_substeps(integrator: Integrator, dt: f64, b: &StiffnessBounds) -> u32 {
+    let h = AUTO_SAFETY * stable_step(integrator, b);
+    if !h.is_finite() || h >= dt {
+        return 1;
+    }
+    if h <= 0.0 || !h.is_normal() {
+        return MAX_AUTO_SUBSTEPS;
+    }
+    let k = (dt / h).ceil();
+    if k >= MAX_AUTO_SUBSTEPS as f64 {
+        MAX_AUTO_SUBSTEPS
+    } else {
+        (k as u32).max(1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rk4_amplification(re: f64, im: f64) -> f64 {
+        // R(z) = 1 + z + z²/2 + z³/6 + z⁴/24 in complex arithmetic.
+        let (mut pr, mut pi) = (1.0, 0.0); // z^k / k!
+        let (mut sr, mut si) = (1.0, 0.0);
+        for k in 1..=4 {
+            let (nr, ni) = (pr * re - pi * im, pr * im + pi * re);
+            pr = nr / k as f64;
+            pi = ni / k as f64;
+            sr += pr;
+            si += pi;
+        }
+        (sr * sr + si * si).sqrt()
+    }
+
+    #[test]
+    fn rk4_is_stable_on_the_half_disk_of_radius_2_5() {
+        // |R| is analytic, so its maximum on the closed half-disk is on its boundary: the arc
+        // of radius 2.5 and the imaginary segment [−2.5i, 2.5i].
+        for k in 0..=2000 {
+            let th = std::f64::consts::FRAC_PI_2 + std::f64::consts::PI * k as f64 / 2000.0;
+            assert!(rk4_amplification(2.5 * th.cos(), 2.5 * th.sin()) <= 1.0 + 1e-12);
+            let y = -2.5 + 5.0 * k as f64 / 2000.0;
+            assert!(rk4_amplification(0.0, y) <= 1.0 + 1e-12);
+        }
+    }
+
+    /// One mode ẍ = −ω² x − γ ẋ stepped with `integrator` for many steps: does it grow?
+    fn grows(integrator: Integrator, w2: f64, g: f64, h: f64) -> bool {
+        struct Mode(f64, f64);
+        impl Dynamics for Mode {
+            fn accelerations(&mut self, s: &State, a: &mut Vec3s) {
+                a[0][0] = -self.0 * s.x[0][0] - self.1 * s.v[0][0];
+            }
+        }
+        let mut s = State::zeros(1);
+        s.x[0][0] = 1.0;
+        let mut sc = Scratch::new(1);
+        let e = |s: &State| w2 * s.x[0][0].powi(2) + s.v[0][0].powi(2);
+        let e0 = e(&s);
+        // "Grows": a hundredfold (a stable mode's measured energy only oscillates about its
+        // invariant, by far less).
+        let mut m = Mode(w2, g);
+        for _ in 0..20_000 {
+            step(integrator, &mut s, h, &mut sc, &mut m);
+        }
+        !(e(&s) <= 100.0 * e0)
+    }
+
+    #[test]
+    fn the_limits_separate_stable_from_unstable_steps() {
+        // (ω², γ, whether the bound is exact for explicit Euler). Symplectic Euler's bound is
+        // exact (Jury's conditions), explicit Euler's is exact when under-damped (γ/ω²) and
+        // when γ ≫ ω (2/γ); RK4's is sufficient only. 0.98 × the limit must not grow,
+        // 1.02 × an exact limit must.
+        for (w2, g, exact) in [
+            (1.0e4, 0.0, true),
+            (1.0e4, 50.0, true),
+            (1.0e4, 400.0, false),
+            (100.0, 4.0e3, true),
+        ] {
+            let b = StiffnessBounds {
+                omega2: w2,
+                gamma: g,
+                min_damping_ratio: g / w2,
+                horizon: 1.0,
+            };
+            let h = stable_step(Integrator::SymplecticEuler, &b);
+            assert!(
+                !grows(Integrator::SymplecticEuler, w2, g, 0.98 * h),
+                "symplectic {w2} {g} below"
+            );
+            assert!(
+                grows(Integrator::SymplecticEuler, w2, g, 1.02 * h),
+                "symplectic {w2} {g} above"
+            );
+            if g > 0.0 {
+                let h = stable_step(Integrator::ExplicitEuler, &b);
+                assert!(
+                    !grows(Integrator::ExplicitEuler, w2, g, 0.98 * h),
+                    "explicit {w2} {g} below"
+                );
+                if exact {
+                    assert!(
+                        grows(Integrator::ExplicitEuler, w2, g, 1.02 * h),
+                        "explicit {w2} {g} above"
+                    );
+                }
+            }
+            assert!(!grows(
+                Integrator::Rk4,
+                w2,
+                g,
+                stable_step(Integrator::Rk4, &b)
+            ));
+        }
+    }
+
+    #[test]
+    fn auto_substeps_rounds_up_and_caps() {
+        let b = StiffnessBounds {
+            omega2: 1.0e4,
+            gamma: 0.0,
+            min_damping_ratio: 0.0,
+            horizon: 1.0,
+        };
+        // Symplectic limit 2/ω = 0.02; with the margin 0.018: dt 0.1 needs 6 sub-steps.
+        assert_eq!(auto_substeps(Integrator::SymplecticEuler, 0.1, &b), 6);
+        assert_eq!(auto_substeps(Integrator::SymplecticEuler, 0.001, &b), 1);
+        assert_eq!(auto_substeps(Integrator::ImplicitEuler, 10.0, &b), 1);
+        let tiny = StiffnessBounds { omega2: 1e300, ..b };
+        assert_eq!(
+            auto_substeps(Integrator::ExplicitEuler, 1.0, &tiny),
+            MAX_AUTO_SUBSTEPS
+        );
     }
 }

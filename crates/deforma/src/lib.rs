@@ -24,6 +24,7 @@ pub mod body;
 pub mod contact;
 pub mod error;
 pub mod goal;
+pub mod implicit;
 pub mod integrate;
 pub mod net;
 pub mod scene;

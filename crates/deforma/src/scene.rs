@@ -74,7 +74,10 @@ impl Layout {
     pub fn has_shear(self) -> bool {
         matches!(
             self,
-            Layout::Shear | Layout::StructuralShear | Layout::ShearBend | Layout::StructuralShearBend
+            Layout::Shear
+                | Layout::StructuralShear
+                | Layout::ShearBend
+                | Layout::StructuralShearBend
         )
     }
 
@@ -169,7 +172,8 @@ pub enum Pinned {
 
 impl Pinned {
     /// The names a string `net.pinned` may take.
-    pub const NAMES: &'static str = "\"none\", \"corners\", \"border\", \"top\", \"goal\" or a list of [i, j]";
+    pub const NAMES: &'static str =
+        "\"none\", \"corners\", \"border\", \"top\", \"goal\" or a list of [i, j]";
 
     /// Whether grid node (i, j) of an nx × ny grid is pinned.
     pub fn contains(&self, i: usize, j: usize, nx: usize, ny: usize) -> bool {
@@ -274,7 +278,9 @@ impl TryFrom<toml::Value> for Substeps {
     fn try_from(v: toml::Value) -> Result<Self, String> {
         match v {
             toml::Value::String(s) if s == "auto" => Ok(Substeps::Auto),
-            toml::Value::Integer(n) if (1..=1_000_000).contains(&n) => Ok(Substeps::Fixed(n as u32)),
+            toml::Value::Integer(n) if (1..=1_000_000).contains(&n) => {
+                Ok(Substeps::Fixed(n as u32))
+            }
             other => Err(format!(
                 "sim.substeps = {other}: must be an integer in 1..=1000000 or \"auto\""
             )),
@@ -496,7 +502,10 @@ pub const BUILTINS: &[(&str, &str)] = &[
         "directional-wave",
         include_str!("../../../scenes/directional-wave.toml"),
     ),
-    ("radial-wave", include_str!("../../../scenes/radial-wave.toml")),
+    (
+        "radial-wave",
+        include_str!("../../../scenes/radial-wave.toml"),
+    ),
     (
         "gerstner-wave",
         include_str!("../../../scenes/gerstner-wave.toml"),
@@ -598,7 +607,8 @@ impl Scene {
     /// Deserialises an already-parsed table (no validation).
     pub fn from_table(table: toml::Table) -> Result<Scene, SceneError> {
         check_keys(&table)?;
-        Scene::deserialize(toml::Value::Table(table)).map_err(|e| SceneError::Parse(e.message().to_string()))
+        Scene::deserialize(toml::Value::Table(table))
+            .map_err(|e| SceneError::Parse(e.message().to_string()))
     }
 
     /// The scene as TOML text that [`Scene::from_toml`] reads back to an equal scene.
@@ -640,11 +650,19 @@ impl Scene {
         let s = &self.sim;
         positive("sim.dt", s.dt)?;
         if !(s.duration.is_finite() && s.duration >= 0.0) {
-            return Err(SceneError::invalid("sim.duration", s.duration, "must be a finite number >= 0"));
+            return Err(SceneError::invalid(
+                "sim.duration",
+                s.duration,
+                "must be a finite number >= 0",
+            ));
         }
         positive("sim.cg_tolerance", s.cg_tolerance)?;
         if s.cg_max_iterations == 0 {
-            return Err(SceneError::invalid("sim.cg_max_iterations", 0, "must be >= 1"));
+            return Err(SceneError::invalid(
+                "sim.cg_max_iterations",
+                0,
+                "must be >= 1",
+            ));
         }
         finite_vec("gravity", &self.gravity)?;
         if self.sea.is_some() && (self.net.is_some() || self.contact.is_some()) {
@@ -755,7 +773,11 @@ fn finite_vec(key: &str, v: &[f64]) -> Result<(), SceneError> {
     if v.iter().all(|x| x.is_finite()) {
         Ok(())
     } else {
-        Err(SceneError::invalid(key, format!("{v:?}"), "every component must be finite"))
+        Err(SceneError::invalid(
+            key,
+            format!("{v:?}"),
+            "every component must be finite",
+        ))
     }
 }
 
@@ -764,7 +786,9 @@ fn finite_vec(key: &str, v: &[f64]) -> Result<(), SceneError> {
 pub fn parse_value(text: &str) -> toml::Value {
     let wrapped = format!("v = {text}");
     match wrapped.parse::<toml::Table>() {
-        Ok(mut t) => t.remove("v").unwrap_or_else(|| toml::Value::String(text.to_string())),
+        Ok(mut t) => t
+            .remove("v")
+            .unwrap_or_else(|| toml::Value::String(text.to_string())),
         Err(_) => toml::Value::String(text.to_string()),
     }
 }
@@ -825,7 +849,9 @@ fn set_in_value(
                 return Err(SceneError::invalid(
                     key,
                     idx,
-                    &format!("list index out of range: the list has {len} entries (use {len} to append)"),
+                    &format!(
+                        "list index out of range: the list has {len} entries (use {len} to append)"
+                    ),
                 ));
             }
             if idx == len {
@@ -911,7 +937,9 @@ fn check_keys(table: &toml::Table) -> Result<(), SceneError> {
                 continue;
             }
             match v {
-                toml::Value::Table(sub) if prefix.is_empty() && !KEYS.iter().any(|(k2, _)| *k2 == key) => {
+                toml::Value::Table(sub)
+                    if prefix.is_empty() && !KEYS.iter().any(|(k2, _)| *k2 == key) =>
+                {
                     walk(&key, sub)?
                 }
                 _ => check_key_name(&key)?,

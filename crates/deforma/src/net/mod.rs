@@ -213,7 +213,8 @@ impl Net {
             for j in 0..self.ny {
                 for i in 0..self.nx {
                     if fam.is_alive(i, j) {
-                        let b = (j as isize + fam.dj) as usize * self.nx + (i as isize + fam.di) as usize;
+                        let b = (j as isize + fam.dj) as usize * self.nx
+                            + (i as isize + fam.di) as usize;
                         f(j * self.nx + i, b, fam);
                     }
                 }
@@ -282,7 +283,11 @@ impl Net {
         rz: &mut [f64],
     ) {
         let (nx, ny) = (self.nx as isize, self.ny as isize);
-        let (di, dj) = if forward { (fam.di, fam.dj) } else { (-fam.di, -fam.dj) };
+        let (di, dj) = if forward {
+            (fam.di, fam.dj)
+        } else {
+            (-fam.di, -fam.dj)
+        };
         let jq = j as isize + dj;
         if jq < 0 || jq >= ny {
             return;
@@ -296,14 +301,34 @@ impl Net {
         let p0 = j * self.nx + i0;
         let q0 = (jq * nx + i0 as isize + di) as usize;
         // The spring's alive bit sits at its source node.
-        let (src_j, src_i0) = if forward { (j, i0) } else { (jq as usize, (i0 as isize + di) as usize) };
+        let (src_j, src_i0) = if forward {
+            (j, i0)
+        } else {
+            (jq as usize, (i0 as isize + di) as usize)
+        };
         let words = &fam.alive[src_j * fam.wpr..(src_j + 1) * fam.wpr];
         let (k, kd, rest) = (self.stiffness, self.damping, fam.rest_length);
         let axial = self.damping_mode == DampingMode::Axial;
-        let (xp, yp, zp) = (&x[0][p0..p0 + len], &x[1][p0..p0 + len], &x[2][p0..p0 + len]);
-        let (xq, yq, zq) = (&x[0][q0..q0 + len], &x[1][q0..q0 + len], &x[2][q0..q0 + len]);
-        let (vxp, vyp, vzp) = (&v[0][p0..p0 + len], &v[1][p0..p0 + len], &v[2][p0..p0 + len]);
-        let (vxq, vyq, vzq) = (&v[0][q0..q0 + len], &v[1][q0..q0 + len], &v[2][q0..q0 + len]);
+        let (xp, yp, zp) = (
+            &x[0][p0..p0 + len],
+            &x[1][p0..p0 + len],
+            &x[2][p0..p0 + len],
+        );
+        let (xq, yq, zq) = (
+            &x[0][q0..q0 + len],
+            &x[1][q0..q0 + len],
+            &x[2][q0..q0 + len],
+        );
+        let (vxp, vyp, vzp) = (
+            &v[0][p0..p0 + len],
+            &v[1][p0..p0 + len],
+            &v[2][p0..p0 + len],
+        );
+        let (vxq, vyq, vzq) = (
+            &v[0][q0..q0 + len],
+            &v[1][q0..q0 + len],
+            &v[2][q0..q0 + len],
+        );
         let (rx, ry, rz) = (&mut rx[i0..i1], &mut ry[i0..i1], &mut rz[i0..i1]);
         for t in 0..len {
             let si = src_i0 + t;
@@ -374,7 +399,11 @@ impl Net {
                     .map(|(j, w)| row(j, w))
                     .sum::<usize>()
             } else {
-                fam.alive.chunks_mut(wpr).enumerate().map(|(j, w)| row(j, w)).sum()
+                fam.alive
+                    .chunks_mut(wpr)
+                    .enumerate()
+                    .map(|(j, w)| row(j, w))
+                    .sum()
             };
         }
         broken

@@ -1,0 +1,535 @@
+//! Linearised backward Euler (Baraff & Witkin 1998, "Large Steps in Cloth Simulation") for a
+//! net and the ball, solved matrix-free by preconditioned conjugate gradients.
+//!
+//! # The step
+//! With `f(x, v)` the forces, `K = ∂f/∂x`, `D = ∂f/∂v`, one step of `h` solves
+//!
+//! ```text
+//! (M − h D − h² K) Δv = h (f0 + h K v0),    v1 = v0 + Δv,    x1 = x0 + h v1.
+//! ```
+//!
+//! Because every damping force here is linear in the velocities (`f_d = D v`, relative and
+//! axial alike), the same system reads `A v1 = M v0 + h (f0 − D v0)`, with `f0 − D v0` the
+//! forces without damping (elastic springs, contact springs, gravity). We solve that form for
+//! `v1`, starting CG from `v0`; its first residual is Baraff–Witkin's right-hand side, and CG
+//! stops when the residual falls below `tolerance` × that first residual.
+//!
+//! # The Jacobians
+//! A net spring a→b (d = x_b − x_a, l = |d|, u = d/l, rest L, stiffness k) gives
+//! `∂f_a/∂x_b = k (u uᵀ + (1 − L/l)(I − u uᵀ))`. When the spring is compressed (l < L) the
+//! transverse term is negative, `K` becomes indefinite and CG can fail; like Baraff and Witkin
+//! (and Choi & Ko 2002) we keep its **definite part**: `(1 − L/l)` is clamped at 0. The
+//! damping gives `∂f_a/∂v_b = kd I` (relative) or `kd u uᵀ` (axial); for axial damping the
+//! position derivative of `kd ((v_b − v_a)·u) u` is not symmetric and is left out, as Baraff
+//! and Witkin do. Each spring thus adds the 3×3 block `B = h kd P + h² k S` (P = I or u uᵀ,
+//! S the clamped stiffness block) to A as `B (p_a − p_b)` in row a and `B (p_b − p_a)` in row
+//! b, and A = M + Σ B is symmetric positive definite on the free particles.
+//!
+//! # Contact: implicit, ball included
+//! The contact springs are stiff (k_c 500 on a 0.1 mass: as stiff as five net springs) and
+//! they are what moves the ball, so they are **in the implicit system**, the ball's centre a
+//! degree of freedom coupled to every particle it touches. A push-only contact spring with
+//! d = x_p − c, l < rest r: `f_p = k_c (r − l) u`, `∂f_p/∂x_p = −k_c (u uᵀ + (1 − r/l)(I − u
+//! uᵀ))`; while it acts l < r, so `(1 − r/l) < 0` is always the indefinite term and its
+//! definite part is `k_c u uᵀ` (block `h² k_c u uᵀ`). Treating contact explicitly would
+//! keep momentum too, but would leave the step bound by the contact's explicit limit, which
+//! is what an implicit integrator is for removing.
+//!
+//! # Momentum
+//! Every block enters as `B (p_a − p_b)` and its opposite, so the columns of `A − M` sum to
+//! zero and `Σ_i (A w)_i = Σ_i m_i w_i` for any w. Summing the system's rows, the momentum
+//! change is `h Σ (internal forces) = 0` up to the sum of CG's final residual: without pins,
+//! momentum is kept to `tolerance` (pinned particles have their rows and columns removed — the
+//! Baraff–Witkin filter with everything constrained — and exert the net's external force).
+//!
+//! # Cost and determinism
+//! The product `A p` gathers per particle (each row reads its own springs, no scatter), rows in
+//! parallel for large nets; dot products sum fixed chunks in a fixed order. The result is the
+//! same bits whatever the thread count. All buffers are kept between steps: a step allocates
+//! nothing once the first one has run.
+
+use rayon::prelude::*;
+
+use crate::contact::Contact;
+use crate::integrate::{zeros3, State};
+use crate::net::{Net, PARALLEL_THRESHOLD};
+use crate::scene::DampingMode;
+use crate::Vec3s;
+
+/// Entries per chunk of a reduction (dot products, the ball's row). Fixed, so sums are taken in
+/// the same order whatever the thread count.
+const CHUNK: usize = 4096;
+
+/// What the implicit integrator needs of the system it steps.
+#[derive(Debug, Clone, Copy)]
+pub struct ImplicitSystem<'a> {
+    /// The net (particles `0..net.len()`).
+    pub net: &'a Net,
+    /// Contact springs between the net and the ball (particle `net.len()`).
+    pub contact: &'a Contact,
+    /// Inverse masses, net then ball; 0 marks a pinned particle.
+    pub inv_mass: &'a [f64],
+    /// Uniform gravity.
+    pub gravity: [f64; 3],
+    /// CG stops when the residual is below this fraction of the first one.
+    pub tolerance: f64,
+    /// CG iteration cap.
+    pub max_iterations: u32,
+}
+
+/// What one implicit step did.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CgReport {
+    /// CG iterations taken.
+    pub iterations: u32,
+    /// Final residual over the first one (0 when the first one was 0).
+    pub relative_residual: f64,
+    /// Whether the residual reached the tolerance within the cap.
+    pub converged: bool,
+    /// Contact springs active at the step's start.
+    pub contacts: usize,
+}
+
+/// Buffers of the implicit integrator, kept between steps.
+#[derive(Debug, Clone, Default)]
+pub struct ImplicitEuler {
+    /// Per spring family, per source particle: `[ux, uy, uz, cI, cU]`, the block
+    /// `cI I + cU u uᵀ` (zero for dead or off-grid springs).
+    blocks: Vec<Vec<[f64; 5]>>,
+    /// Per particle: `[ux, uy, uz, c]`, the contact block `c u uᵀ` (c = 0: no contact).
+    contact: Vec<[f64; 4]>,
+    /// Mass of each particle (0 for pinned ones), the ball last.
+    mass: Vec<f64>,
+    /// Jacobi preconditioner: the inverse diagonal of A (0 on pinned particles).
+    inv_diag: Vec3s,
+    /// Right-hand side, residual, preconditioned residual, search direction, A·direction.
+    b: Vec3s,
+    r: Vec3s,
+    z: Vec3s,
+    p: Vec3s,
+    q: Vec3s,
+    /// Zero velocities (to get elastic forces only from the net's force kernel).
+    zero: Vec3s,
+    /// Partial sums of the reductions.
+    partials: Vec<f64>,
+    /// The ball row's partial sums.
+    ball_partials: Vec<[f64; 3]>,
+}
+
+impl ImplicitEuler {
+    /// Buffers for `n` particles (the net's and the ball).
+    pub fn new(n: usize) -> ImplicitEuler {
+        let mut s = ImplicitEuler::default();
+        s.resize(n);
+        s
+    }
+
+    fn resize(&mut self, n: usize) {
+        if self.mass.len() == n {
+            return;
+        }
+        self.mass = vec![0.0; n];
+        self.contact = vec![[0.0; 4]; n];
+        for v in [
+            &mut self.inv_diag,
+            &mut self.b,
+            &mut self.r,
+            &mut self.z,
+            &mut self.p,
+            &mut self.q,
+            &mut self.zero,
+        ] {
+            *v = zeros3(n);
+        }
+        let chunks = n.div_ceil(CHUNK).max(1);
+        self.partials = vec![0.0; chunks];
+        self.ball_partials = vec![[0.0; 3]; chunks];
+    }
+
+    /// One linearised backward-Euler step of `h` on `s` (net particles then the ball).
+    pub fn step(&mut self, sys: &ImplicitSystem, s: &mut State, h: f64) -> CgReport {
+        let n_all = s.len();
+        let n = sys.net.len();
+        debug_assert_eq!(n_all, n + 1);
+        self.resize(n_all);
+        if self.blocks.len() != sys.net.families.len()
+            || self.blocks.first().is_some_and(|b| b.len() != n)
+        {
+            self.blocks = vec![vec![[0.0; 5]; n]; sys.net.families.len()];
+        }
+        for (m, &w) in self.mass.iter_mut().zip(sys.inv_mass) {
+            *m = if w > 0.0 { 1.0 / w } else { 0.0 };
+        }
+        self.assemble(sys, &s.x, h);
+        let contacts = self.contact.iter().filter(|c| c[3] != 0.0).count();
+
+        // b = M v0 + h (elastic + contact + gravity forces).
+        for a in self.b.iter_mut() {
+            a.fill(0.0);
+        }
+        sys.net.add_spring_forces(&s.x, &self.zero, &mut self.b);
+        sys.contact.add_forces(&s.x, n, &mut self.b);
+        let mass = &self.mass;
+        for (axis, arr) in self.b.iter_mut().enumerate() {
+            let g = sys.gravity[axis];
+            let v0 = &s.v[axis];
+            for (i, bi) in arr.iter_mut().enumerate() {
+                let m = mass[i];
+                *bi = if m > 0.0 {
+                    m * v0[i] + h * (*bi + m * g)
+                } else {
+                    0.0
+                };
+            }
+        }
+
+        // CG on A v1 = b from v1 = v0 (kept in s.v; pinned entries are 0 and stay 0).
+        self.apply(sys, &s.v);
+        sub_into(&mut self.r, &self.b, &self.q);
+        let r0 = dot(&self.r, &self.r, &mut self.partials).sqrt();
+        let mut report = CgReport {
+            iterations: 0,
+            relative_residual: 0.0,
+            converged: true,
+            contacts,
+        };
+        if r0 > 0.0 && r0.is_finite() {
+            precondition(&mut self.z, &self.inv_diag, &self.r);
+            copy3(&mut self.p, &self.z);
+            let mut rz = dot(&self.r, &self.z, &mut self.partials);
+            let mut rnorm = r0;
+            report.converged = false;
+            while report.iterations < sys.max_iterations {
+                report.iterations += 1;
+                let p = std::mem::take(&mut self.p);
+                self.apply(sys, &p);
+                self.p = p;
+                let pq = dot(&self.p, &self.q, &mut self.partials);
+                if !(pq > 0.0) {
+                    break; // not positive: the system lost definiteness (non-finite state)
+                }
+                let alpha = rz / pq;
+                axpy3(&mut s.v, alpha, &self.p);
+                axpy3(&mut self.r, -alpha, &self.q);
+                rnorm = dot(&self.r, &self.r, &mut self.partials).sqrt();
+                if rnorm <= sys.tolerance * r0 {
+                    report.converged = true;
+                    break;
+                }
+                precondition(&mut self.z, &self.inv_diag, &self.r);
+                let rz_new = dot(&self.r, &self.z, &mut self.partials);
+                let beta = rz_new / rz;
+                rz = rz_new;
+                xpby3(&mut self.p, &self.z, beta);
+            }
+            report.relative_residual = rnorm / r0;
+        }
+        // x1 = x0 + h v1.
+        crate::integrate::axpy(&mut s.x, h, &s.v);
+        report
+    }
+
+    /// Fills the spring and contact blocks and the preconditioner at positions `x`.
+    fn assemble(&mut self, sys: &ImplicitSystem, x: &Vec3s, h: f64) {
+        let net = sys.net;
+        let (nx, ny) = (net.nx, net.ny);
+        let n = net.len();
+        let (k, kd) = (net.stiffness, net.damping);
+        let axial = net.damping_mode == DampingMode::Axial;
+        let parallel = n >= PARALLEL_THRESHOLD;
+        for (fam, blocks) in net.families.iter().zip(self.blocks.iter_mut()) {
+            let (di, dj, rest) = (fam.di, fam.dj, fam.rest_length);
+            let row = |j: usize, out: &mut [[f64; 5]]| {
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o = [0.0; 5];
+                    if !fam.is_alive(i, j) {
+                        continue;
+                    }
+                    let a = j * nx + i;
+                    let b = ((j as isize + dj) as usize) * nx + (i as isize + di) as usize;
+                    let d = [x[0][b] - x[0][a], x[1][b] - x[1][a], x[2][b] - x[2][a]];
+                    let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                    let (u, t) = if l > 0.0 {
+                        ([d[0] / l, d[1] / l, d[2] / l], (1.0 - rest / l).max(0.0))
+                    } else {
+                        ([0.0; 3], 0.0)
+                    };
+                    // h² k (t I + (1 − t) u uᵀ) + h kd (I or u uᵀ).
+                    let (mut ci, mut cu) = (h * h * k * t, h * h * k * (1.0 - t));
+                    if axial {
+                        cu += h * kd;
+                    } else {
+                        ci += h * kd;
+                    }
+                    if l == 0.0 {
+                        cu = 0.0;
+                    }
+                    *o = [u[0], u[1], u[2], ci, cu];
+                }
+            };
+            debug_assert_eq!(blocks.len(), nx * ny);
+            if parallel {
+                blocks
+                    .par_chunks_mut(nx)
+                    .enumerate()
+                    .for_each(|(j, o)| row(j, o));
+            } else {
+                blocks
+                    .chunks_mut(nx)
+                    .enumerate()
+                    .for_each(|(j, o)| row(j, o));
+            }
+        }
+        // Contact blocks: h² k_c u uᵀ while a push-only contact spring acts.
+        let c = [x[0][n], x[1][n], x[2][n]];
+        let ct = sys.contact;
+        let kc = h * h * ct.stiffness;
+        let fill = |(p, o): (usize, &mut [f64; 4])| {
+            let d = [x[0][p] - c[0], x[1][p] - c[1], x[2][p] - c[2]];
+            let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            *o = if l < ct.activation_distance && l < ct.rest_length && l > 0.0 {
+                [d[0] / l, d[1] / l, d[2] / l, kc]
+            } else {
+                [0.0; 4]
+            };
+        };
+        if parallel {
+            self.contact[..n].par_iter_mut().enumerate().for_each(fill);
+        } else {
+            self.contact[..n].iter_mut().enumerate().for_each(fill);
+        }
+        self.contact[n] = [0.0; 4];
+        // Jacobi preconditioner: 1 / diag(A).
+        let diag = |a: usize, out: &mut [f64; 3]| {
+            *out = [0.0; 3];
+            if self.mass[a] == 0.0 {
+                return;
+            }
+            let mut dsum = [self.mass[a]; 3];
+            let mut add = |blk: &[f64]| {
+                for ax in 0..3 {
+                    dsum[ax] += blk[3] + blk[4] * blk[ax] * blk[ax];
+                }
+            };
+            if a < n {
+                let (i, j) = ((a % nx) as isize, (a / nx) as isize);
+                for (fam, blocks) in net.families.iter().zip(&self.blocks) {
+                    for sgn in [1isize, -1] {
+                        let (qi, qj) = (i + sgn * fam.di, j + sgn * fam.dj);
+                        if qi < 0 || qj < 0 || qi >= nx as isize || qj >= ny as isize {
+                            continue;
+                        }
+                        let src = if sgn == 1 {
+                            a
+                        } else {
+                            qj as usize * nx + qi as usize
+                        };
+                        add(&blocks[src]);
+                    }
+                }
+                let cb = self.contact[a];
+                for ax in 0..3 {
+                    dsum[ax] += cb[3] * cb[ax] * cb[ax];
+                }
+            } else {
+                for cb in &self.contact[..n] {
+                    for ax in 0..3 {
+                        dsum[ax] += cb[3] * cb[ax] * cb[ax];
+                    }
+                }
+            }
+            for ax in 0..3 {
+                out[ax] = 1.0 / dsum[ax];
+            }
+        };
+        let mut tmp = [0.0; 3];
+        for a in 0..=n {
+            diag(a, &mut tmp);
+            for ax in 0..3 {
+                self.inv_diag[ax][a] = tmp[ax];
+            }
+        }
+    }
+
+    /// `q = A p` (rows of pinned particles 0).
+    fn apply(&mut self, sys: &ImplicitSystem, p: &Vec3s) {
+        let net = sys.net;
+        let (nx, ny) = (net.nx, net.ny);
+        let n = net.len();
+        let blocks = &self.blocks;
+        let contact = &self.contact;
+        let mass = &self.mass;
+        let pb = [p[0][n], p[1][n], p[2][n]];
+        let row = |j: usize, ox: &mut [f64], oy: &mut [f64], oz: &mut [f64]| {
+            for i in 0..nx {
+                let a = j * nx + i;
+                let m = mass[a];
+                if m == 0.0 {
+                    ox[i] = 0.0;
+                    oy[i] = 0.0;
+                    oz[i] = 0.0;
+                    continue;
+                }
+                let pa = [p[0][a], p[1][a], p[2][a]];
+                let mut acc = [m * pa[0], m * pa[1], m * pa[2]];
+                let mut add = |blk: &[f64; 5], q: usize| {
+                    let d = [pa[0] - p[0][q], pa[1] - p[1][q], pa[2] - p[2][q]];
+                    let s = blk[4] * (blk[0] * d[0] + blk[1] * d[1] + blk[2] * d[2]);
+                    acc[0] += blk[3] * d[0] + s * blk[0];
+                    acc[1] += blk[3] * d[1] + s * blk[1];
+                    acc[2] += blk[3] * d[2] + s * blk[2];
+                };
+                for (fam, fb) in net.families.iter().zip(blocks) {
+                    let (qi, qj) = (i as isize + fam.di, j as isize + fam.dj);
+                    if qi >= 0 && qj >= 0 && qi < nx as isize && qj < ny as isize {
+                        add(&fb[a], qj as usize * nx + qi as usize);
+                    }
+                    let (si, sj) = (i as isize - fam.di, j as isize - fam.dj);
+                    if si >= 0 && sj >= 0 && si < nx as isize && sj < ny as isize {
+                        let src = sj as usize * nx + si as usize;
+                        add(&fb[src], src);
+                    }
+                }
+                let cb = &contact[a];
+                if cb[3] != 0.0 {
+                    let s = cb[3]
+                        * (cb[0] * (pa[0] - pb[0])
+                            + cb[1] * (pa[1] - pb[1])
+                            + cb[2] * (pa[2] - pb[2]));
+                    acc[0] += s * cb[0];
+                    acc[1] += s * cb[1];
+                    acc[2] += s * cb[2];
+                }
+                ox[i] = acc[0];
+                oy[i] = acc[1];
+                oz[i] = acc[2];
+            }
+        };
+        let ball_chunk = |c: usize| -> [f64; 3] {
+            let mut acc = [0.0; 3];
+            for a in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                let cb = &contact[a];
+                if cb[3] != 0.0 {
+                    let s = cb[3]
+                        * (cb[0] * (pb[0] - p[0][a])
+                            + cb[1] * (pb[1] - p[1][a])
+                            + cb[2] * (pb[2] - p[2][a]));
+                    acc[0] += s * cb[0];
+                    acc[1] += s * cb[1];
+                    acc[2] += s * cb[2];
+                }
+            }
+            acc
+        };
+        let parallel = n >= PARALLEL_THRESHOLD;
+        let chunks = n.div_ceil(CHUNK);
+        let bp = &mut self.ball_partials[..chunks];
+        if parallel {
+            bp.par_iter_mut()
+                .enumerate()
+                .for_each(|(c, o)| *o = ball_chunk(c));
+        } else {
+            bp.iter_mut()
+                .enumerate()
+                .for_each(|(c, o)| *o = ball_chunk(c));
+        }
+        let mut ball = [mass[n] * pb[0], mass[n] * pb[1], mass[n] * pb[2]];
+        for part in bp.iter() {
+            for ax in 0..3 {
+                ball[ax] += part[ax];
+            }
+        }
+        let [ox, oy, oz] = &mut self.q;
+        let (ax_, ay_, az_) = (&mut ox[..n], &mut oy[..n], &mut oz[..n]);
+        if parallel {
+            ax_.par_chunks_mut(nx)
+                .zip(ay_.par_chunks_mut(nx))
+                .zip(az_.par_chunks_mut(nx))
+                .enumerate()
+                .for_each(|(j, ((x, y), z))| row(j, x, y, z));
+        } else {
+            for (j, ((x, y), z)) in ax_
+                .chunks_mut(nx)
+                .zip(ay_.chunks_mut(nx))
+                .zip(az_.chunks_mut(nx))
+                .enumerate()
+            {
+                row(j, x, y, z);
+            }
+        }
+        ox[n] = ball[0];
+        oy[n] = ball[1];
+        oz[n] = ball[2];
+    }
+}
+
+/// Dot product of two vectors, summed in fixed chunks in a fixed order.
+fn dot(u: &Vec3s, w: &Vec3s, partials: &mut [f64]) -> f64 {
+    let len = u[0].len();
+    let chunks = len.div_ceil(CHUNK);
+    let part = |c: usize| -> f64 {
+        let r = c * CHUNK..((c + 1) * CHUNK).min(len);
+        let mut s = 0.0;
+        for ax in 0..3 {
+            s += u[ax][r.clone()]
+                .iter()
+                .zip(&w[ax][r.clone()])
+                .map(|(x, y)| x * y)
+                .sum::<f64>();
+        }
+        s
+    };
+    if len >= PARALLEL_THRESHOLD {
+        partials[..chunks]
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(c, o)| *o = part(c));
+    } else {
+        partials[..chunks]
+            .iter_mut()
+            .enumerate()
+            .for_each(|(c, o)| *o = part(c));
+    }
+    partials[..chunks].iter().sum()
+}
+
+/// Element-wise kernels on [`Vec3s`]; each entry is independent, so splitting is free.
+fn zip_map(out: &mut Vec3s, f: impl Fn(usize, usize, &mut f64) + Sync) {
+    let n = out[0].len();
+    if n >= PARALLEL_THRESHOLD {
+        for (ax, o) in out.iter_mut().enumerate() {
+            o.par_chunks_mut(CHUNK).enumerate().for_each(|(c, oc)| {
+                oc.iter_mut()
+                    .enumerate()
+                    .for_each(|(t, v)| f(ax, c * CHUNK + t, v))
+            });
+        }
+    } else {
+        for (ax, o) in out.iter_mut().enumerate() {
+            o.iter_mut().enumerate().for_each(|(i, v)| f(ax, i, v));
+        }
+    }
+}
+
+fn sub_into(out: &mut Vec3s, a: &Vec3s, b: &Vec3s) {
+    zip_map(out, |ax, i, o| *o = a[ax][i] - b[ax][i]);
+}
+
+fn precondition(out: &mut Vec3s, inv_diag: &Vec3s, r: &Vec3s) {
+    zip_map(out, |ax, i, o| *o = inv_diag[ax][i] * r[ax][i]);
+}
+
+fn copy3(out: &mut Vec3s, a: &Vec3s) {
+    for (o, s) in out.iter_mut().zip(a) {
+        o.copy_from_slice(s);
+    }
+}
+
+fn axpy3(y: &mut Vec3s, s: f64, x: &Vec3s) {
+    crate::integrate::axpy(y, s, x);
+}
+
+/// `p = z + beta p`.
+fn xpby3(p: &mut Vec3s, z: &Vec3s, beta: f64) {
+    zip_map(p, |ax, i, o| *o = z[ax][i] + beta * *o);
+}
