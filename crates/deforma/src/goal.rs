@@ -318,13 +318,30 @@ impl GoalSim {
 
     /// Finishes construction: degrees, the first monitor pass, the initial energy.
     fn started(mut self) -> GoalSim {
+        self.rebase();
+        self
+    }
+
+    /// Makes the present state the divergence check's reference: call it after editing
+    /// [`GoalSim::state`] (or the net) by hand, e.g. to pluck the net. The energy bound of
+    /// [`GoalSim::step`] counts from the kinetic and elastic energy of the state at the last
+    /// rebase (construction included) and the work gravity did since.
+    pub fn rebase(&mut self) {
         self.update_degrees();
+        for (d, s) in self.x_start.iter_mut().zip(&self.state.x) {
+            d.copy_from_slice(s);
+        }
         self.monitor = self.scan();
         self.energy0 = self.net_kinetic_energy()
             + self.ball_kinetic_energy()
             + self.spring_energy()
             + self.contact_energy();
-        self
+    }
+
+    /// The energy the divergence check allows, now: the kinetic and elastic energy at the last
+    /// [`GoalSim::rebase`] plus the work gravity has done since (see [`GoalSim::step`]).
+    pub fn energy_budget(&self) -> f64 {
+        self.energy0 + self.monitor.gravity_work
     }
 
     /// Recomputes the most and fewest live springs at a free particle.
