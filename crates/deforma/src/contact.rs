@@ -150,7 +150,7 @@ impl Contact {
                 x1[2][p] - x0[2][p] - dc[2],
             ];
             let b = d0[0] * dd[0] + d0[1] * dd[1] + d0[2] * dd[2];
-            if !(b < 0.0) {
+            if b.is_nan() || b >= 0.0 {
                 return; // not approaching (or no relative motion)
             }
             let c = d0[0] * d0[0] + d0[1] * d0[1] + d0[2] * d0[2] - r2;
@@ -201,7 +201,7 @@ impl Contact {
             ];
             let d = [xp[0] - cpos[0], xp[1] - cpos[1], xp[2] - cpos[2]];
             let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-            if !(l > 0.0) {
+            if l.is_nan() || l <= 0.0 {
                 continue;
             }
             let nn = [d[0] / l, d[1] / l, d[2] / l];
@@ -209,7 +209,7 @@ impl Contact {
                 .map(|ax| (s.v[ax][p] - s.v[ax][n]) * nn[ax])
                 .sum::<f64>();
             let wp = inv_mass[p];
-            if !(vn < 0.0) || wp + wc <= 0.0 {
+            if vn.is_nan() || vn >= 0.0 || wp + wc <= 0.0 {
                 continue;
             }
             let j = -vn / (wp + wc);

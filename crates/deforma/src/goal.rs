@@ -322,10 +322,11 @@ impl GoalSim {
         self
     }
 
-    /// Makes the present state the divergence check's reference: call it after editing
-    /// [`GoalSim::state`] (or the net) by hand, e.g. to pluck the net. The energy bound of
-    /// [`GoalSim::step`] counts from the kinetic and elastic energy of the state at the last
-    /// rebase (construction included) and the work gravity did since.
+    /// Makes the present state the divergence check's reference. The first
+    /// [`GoalSim::step`] does it by itself (so a state edited before the run, e.g. a plucked
+    /// net, is measured right); call it after editing [`GoalSim::state`] (or the net) by hand
+    /// in the middle of a run. The energy bound of [`GoalSim::step`] counts from the kinetic
+    /// and elastic energy of the state at the last rebase and the work gravity did since.
     pub fn rebase(&mut self) {
         self.update_degrees();
         for (d, s) in self.x_start.iter_mut().zip(&self.state.x) {
@@ -452,6 +453,11 @@ impl GoalSim {
     ///      with the integrator past its limit, is the instability's signature; below the
     ///      limit the same tearing is the physics (a hard hit), and is let be.
     pub fn step(&mut self) -> Result<StepInfo, SimError> {
+        if self.steps == 0 {
+            // The state may have been edited since construction (a plucked net): measure the
+            // energy budget from the state the run really starts from.
+            self.rebase();
+        }
         let bounds = self.stiffness_bounds();
         self.stability_limit = integrate::stable_step(self.integrator, &bounds);
         let subs = match self.substeps {

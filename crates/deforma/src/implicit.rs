@@ -205,7 +205,7 @@ impl ImplicitEuler {
                 self.apply(sys, &p);
                 self.p = p;
                 let pq = dot(&self.p, &self.q, &mut self.partials);
-                if !(pq > 0.0) {
+                if pq.is_nan() || pq <= 0.0 {
                     break; // not positive: the system lost definiteness (non-finite state)
                 }
                 let alpha = rz / pq;

@@ -337,7 +337,8 @@ mod tests {
         for _ in 0..20_000 {
             step(integrator, &mut s, h, &mut sc, &mut m);
         }
-        !(e(&s) <= 100.0 * e0)
+        let e1 = e(&s);
+        e1.is_nan() || e1 > 100.0 * e0
     }
 
     #[test]

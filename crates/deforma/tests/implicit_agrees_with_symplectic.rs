@@ -27,7 +27,6 @@ fn plucked(integrator: Integrator, dt: f64) -> GoalSim {
                 50.0 * (2.0 * std::f64::consts::PI * w).sin() * (std::f64::consts::PI * u).sin();
         }
     }
-    sim.rebase();
     sim
 }
 

@@ -27,7 +27,6 @@ fn plucked(layout: Layout, integrator: Integrator, dt: f64) -> GoalSim {
                 20.0 * (std::f64::consts::PI * u).sin() * (std::f64::consts::PI * w).sin();
         }
     }
-    sim.rebase();
     sim
 }
 
