@@ -1,7 +1,10 @@
 //! `deforma`: run, inspect, study, benchmark and export the deforma simulations.
 
+mod bench;
 mod output;
+mod plot;
 mod run;
+mod study;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -33,6 +36,11 @@ enum Command {
     Keys,
     /// Run a scene and print what happened.
     Run(run::RunArgs),
+    /// Sweep one parameter of a scene: a run per value, in parallel, a row each.
+    #[command(after_help = study::help())]
+    Study(study::StudyArgs),
+    /// Time the net's step for each layout and size (the report's cost tables).
+    Bench(bench::BenchArgs),
 }
 
 /// An error and the exit status it gives.
@@ -101,6 +109,8 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Run(args) => run::run(&args),
+        Command::Study(args) => study::study(&args),
+        Command::Bench(args) => bench::bench(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -9,7 +9,7 @@ use crate::contact::{Contact, SweepScratch};
 use crate::error::{SceneError, SimError};
 use crate::implicit::{ImplicitEuler, ImplicitSystem};
 use crate::integrate::{self, Dynamics, Scratch, State, StiffnessBounds};
-use crate::net::{Net, PARALLEL_THRESHOLD};
+use crate::net::{FusedScratch, Net, PARALLEL_THRESHOLD};
 use crate::scene::{ContactMode, DampingMode, Integrator, Scene, SceneKind, Substeps};
 use crate::Vec3s;
 
@@ -109,6 +109,12 @@ pub struct GoalSim {
     monitor: Monitor,
     /// Partial results of the monitor pass, one per chunk.
     monitor_parts: Vec<Monitor>,
+    fused: FusedScratch,
+    next: State,
+    /// Springs over the break force at the start of the (sub-)step, removed at its end.
+    pending_tear: Vec<(usize, usize)>,
+    /// Whether the last step is known to be finite (the fused step checks as it goes).
+    known_finite: bool,
 }
 
 /// An upper bound of the largest eigenvalue of the graph Laplacian of `net`'s springs (every
@@ -310,6 +316,10 @@ impl GoalSim {
             lambda_l: laplacian_bound(&net),
             monitor: Monitor::default(),
             monitor_parts: vec![Monitor::default(); n_all.div_ceil(MONITOR_CHUNK)],
+            fused: FusedScratch::default(),
+            next: State::zeros(n + 1),
+            pending_tear: Vec::new(),
+            known_finite: false,
             net,
             ball,
         }
@@ -506,9 +516,12 @@ impl GoalSim {
         Ok(info)
     }
 
-    /// Stages 1 and 2: forces and integration over `h`.
+    /// Stages 1 and 2: forces and integration over `h`. The springs over the break force at
+    /// the start of the sub-step (the positions the forces came from) are marked for stage 3.
     fn integrate(&mut self, h: f64) {
+        self.known_finite = false;
         if self.integrator == Integrator::ImplicitEuler {
+            self.pending_tear = self.net.over_limit(&self.state.x);
             let sys = ImplicitSystem {
                 net: &self.net,
                 contact: &self.contact,
@@ -523,6 +536,14 @@ impl GoalSim {
             self.contacts = r.contacts;
             return;
         }
+        if self.integrator == Integrator::SymplecticEuler
+            && self.contact.mode == ContactMode::Springs
+        {
+            self.fused_symplectic(h);
+            return;
+        }
+        self.known_finite = false;
+        self.pending_tear = self.net.over_limit(&self.state.x);
         let mut d = GoalDynamics {
             net: &self.net,
             contact: &self.contact,
@@ -540,9 +561,47 @@ impl GoalSim {
         self.contacts = d.contacts;
     }
 
-    /// Stage 4: tearing.
+    /// Symplectic Euler through the net's fused sweep (each spring evaluated once, one pass
+    /// over memory); the ball is updated here from the summed contact force.
+    fn fused_symplectic(&mut self, h: f64) {
+        let n = self.net.len();
+        let ball = self.ball_position();
+        let rep = self.net.fused_symplectic_step(
+            &self.state.x,
+            &self.state.v,
+            &mut self.next.x,
+            &mut self.next.v,
+            &self.inv_mass,
+            self.gravity,
+            &self.contact,
+            ball,
+            h,
+            &mut self.fused,
+        );
+        let w = self.inv_mass[n];
+        for a in 0..3 {
+            let vn = self.state.v[a][n] + h * (rep.ball_force[a] * w + self.gravity[a]);
+            self.next.v[a][n] = vn;
+            self.next.x[a][n] = self.state.x[a][n] + h * vn;
+        }
+        std::mem::swap(&mut self.state, &mut self.next);
+        self.contacts = rep.contacts;
+        self.pending_tear = rep.over_limit;
+        self.known_finite = rep.finite
+            && self
+                .state
+                .x
+                .iter()
+                .chain(&self.state.v)
+                .all(|a| a[n].is_finite());
+    }
+
+    /// Stage 3: tearing — the springs marked in stage 1 are removed in one pass.
     fn tear(&mut self) -> usize {
-        let k = self.net.tear(&self.state.x);
+        let marks = std::mem::take(&mut self.pending_tear);
+        let k = self.net.cut_marked(&marks);
+        self.pending_tear = marks;
+        self.pending_tear.clear();
         self.broken += k;
         k
     }
@@ -638,6 +697,8 @@ impl GoalSim {
     /// Stage 5: the checks of [`GoalSim::step`].
     fn check(&self, h: f64) -> Result<(), SimError> {
         let mon = &self.monitor;
+        // The fused step's own finiteness check must agree with the monitor's.
+        debug_assert!(!self.known_finite || mon.nonfinite.is_none());
         if let Some(p) = mon.nonfinite {
             let (x, v) = (self.state.position(p), self.state.velocity(p));
             let (what, value) = if x.iter().all(|u| u.is_finite()) {
