@@ -102,6 +102,8 @@ pub struct GoalSim {
     /// Most and fewest (≥ 1) live springs at a free particle.
     deg_max: u32,
     deg_min: u32,
+    /// Live springs at each particle (scratch of the degree count).
+    deg: Vec<u32>,
     /// Upper bound of the largest eigenvalue of the net's graph Laplacian (see
     /// [`laplacian_bound`]).
     lambda_l: f64,
@@ -313,6 +315,7 @@ impl GoalSim {
             tear_sum: 0,
             deg_max: 0,
             deg_min: 0,
+            deg: Vec::new(),
             lambda_l: laplacian_bound(&net),
             monitor: Monitor::default(),
             monitor_parts: vec![Monitor::default(); n_all.div_ceil(MONITOR_CHUNK)],
@@ -357,7 +360,9 @@ impl GoalSim {
 
     /// Recomputes the most and fewest live springs at a free particle.
     fn update_degrees(&mut self) {
-        let mut deg = vec![0u32; self.net.len()];
+        let mut deg = std::mem::take(&mut self.deg);
+        deg.clear();
+        deg.resize(self.net.len(), 0);
         self.net.for_each_spring(|a, b, _| {
             deg[a] += 1;
             deg[b] += 1;
@@ -369,6 +374,7 @@ impl GoalSim {
             .map(|(&d, _)| d);
         self.deg_max = free.clone().max().unwrap_or(0);
         self.deg_min = free.filter(|&d| d > 0).min().unwrap_or(0);
+        self.deg = deg;
     }
 
     /// Bounds on the stiffness and damping at the present state (see [`StiffnessBounds`]).

@@ -342,12 +342,24 @@ impl ImplicitEuler {
                 out[ax] = 1.0 / dsum[ax];
             }
         };
-        let mut tmp = [0.0; 3];
-        for a in 0..=n {
-            diag(a, &mut tmp);
-            for ax in 0..3 {
-                self.inv_diag[ax][a] = tmp[ax];
+        let [dx, dy, dz] = &mut self.inv_diag;
+        let fill_range = |base: usize, ox: &mut [f64], oy: &mut [f64], oz: &mut [f64]| {
+            let mut tmp = [0.0; 3];
+            for t in 0..ox.len() {
+                diag(base + t, &mut tmp);
+                ox[t] = tmp[0];
+                oy[t] = tmp[1];
+                oz[t] = tmp[2];
             }
+        };
+        if parallel {
+            dx.par_chunks_mut(CHUNK)
+                .zip(dy.par_chunks_mut(CHUNK))
+                .zip(dz.par_chunks_mut(CHUNK))
+                .enumerate()
+                .for_each(|(c, ((x, y), z))| fill_range(c * CHUNK, x, y, z));
+        } else {
+            fill_range(0, dx, dy, dz);
         }
     }
 
