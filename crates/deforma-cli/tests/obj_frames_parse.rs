@@ -227,7 +227,7 @@ fn a_goal_frame_has_the_net_and_the_ball() {
 
 #[test]
 fn a_failed_run_leaves_no_frames() {
-    // Explicit Euler at 20 ms blows the net up after a few seconds: exit 1, and none of the
+    // Explicit Euler at 20 ms blows the net up within a few seconds: exit 1, and none of the
     // frames staged until then (nor summary.json, series.csv) is left behind.
     let dir = tmp("fail");
     let d = dir.to_str().unwrap();
@@ -250,7 +250,9 @@ fn a_failed_run_leaves_no_frames() {
         "10",
     ]);
     assert_eq!(rc, 1, "{err}");
-    assert!(err.contains("non-finite"), "{err}");
+    // Divergence detection stops it before any value turns NaN; either message names the step.
+    assert!(err.contains("non-finite") || err.contains("diverged"), "{err}");
+    assert!(err.contains("step "), "{err}");
     let left: Vec<_> = std::fs::read_dir(dir.join("frames"))
         .map(|r| r.flatten().collect())
         .unwrap_or_default();
