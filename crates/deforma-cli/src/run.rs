@@ -102,7 +102,8 @@ impl RunArgs {
         }
         if self.frames.is_some() && self.out.is_none() {
             return Err(Failure::Input(
-                "--frames obj: needs --out DIR (the frames go to DIR/frames/frame_00000.obj ...)".to_string(),
+                "--frames obj: needs --out DIR (the frames go to DIR/frames/frame_00000.obj ...)"
+                    .to_string(),
             ));
         }
         Ok(())
@@ -211,7 +212,12 @@ fn run_goal(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
     };
     let obj_frame = |sim: &GoalSim, w: &mut Option<FrameWriter>| -> Result<(), Failure> {
         if let Some(w) = w {
-            let mut obj = ObjText::new(&format!("frame {} at t = {} s (step {})", w.len(), sim.time, sim.steps));
+            let mut obj = ObjText::new(&format!(
+                "frame {} at t = {} s (step {})",
+                w.len(),
+                sim.time,
+                sim.steps
+            ));
             obj.net(sim);
             obj.ball(sim.ball_position(), sim.ball.radius, [1.0, 0.0, 0.0, 0.0]);
             w.write(&obj.finish())?;
@@ -265,7 +271,10 @@ fn run_goal(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
         print_goal(scene, &sim, &summary);
         if let Some(dir) = &args.out {
             match frames_written {
-                Some(n) => println!("wrote {}/summary.json, series.csv and {n} frames in frames/", dir.display()),
+                Some(n) => println!(
+                    "wrote {}/summary.json, series.csv and {n} frames in frames/",
+                    dir.display()
+                ),
                 None => println!("wrote {}/summary.json and series.csv", dir.display()),
             }
             for w in &wrote {
