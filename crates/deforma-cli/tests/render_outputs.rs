@@ -197,3 +197,84 @@ fn bad_picture_flags_exit_2_with_a_clear_message() {
     }
     assert!(!dir.exists(), "nothing is written");
 }
+
+/// A PNG's RGB pixels.
+fn png_rgb(path: &std::path::Path) -> Vec<u8> {
+    let bytes = std::fs::read(path).unwrap();
+    let mut r = png::Decoder::new(std::io::Cursor::new(bytes))
+        .read_info()
+        .unwrap();
+    let mut buf = vec![0; r.output_buffer_size().unwrap()];
+    let info = r.next_frame(&mut buf).unwrap();
+    buf.truncate(info.buffer_size());
+    buf
+}
+
+#[test]
+fn gif_frames_are_the_png_frames_in_256_colours() {
+    // The same run as PNG frames and as a GIF (20 frames/s: every frame kept). Each GIF frame
+    // after the first holds only what changed, unchanged pixels transparent: composed in turn
+    // they must give back the PNG frames, up to the palette's rounding.
+    let (png_dir, gif_dir) = (out_dir("gif-vs-png-p"), out_dir("gif-vs-png-g"));
+    for (fmt, dir) in [("png", &png_dir), ("gif", &gif_dir)] {
+        let out = deforma(
+            &[
+                "run",
+                "goal",
+                "--duration",
+                "1",
+                "--fps",
+                "20",
+                "--size",
+                "320x180",
+                "--render",
+                fmt,
+            ],
+            Some(dir),
+        );
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let mut opts = gif::DecodeOptions::new();
+    opts.set_color_output(gif::ColorOutput::RGBA);
+    let mut dec = opts
+        .read_info(std::fs::File::open(gif_dir.join("run.gif")).unwrap())
+        .unwrap();
+    let (w, h) = (320usize, 180usize);
+    let mut canvas = vec![0u8; w * h * 3];
+    let mut k = 0;
+    while let Some(f) = dec.read_next_frame().unwrap() {
+        let (fw, fh) = (f.width as usize, f.height as usize);
+        if k > 0 {
+            assert!(
+                fw * fh < w * h,
+                "frame {k} is not a delta frame ({fw}x{fh})"
+            );
+        }
+        for y in 0..fh {
+            for x in 0..fw {
+                let s = (y * fw + x) * 4;
+                if f.buffer[s + 3] > 0 {
+                    let d = ((f.top as usize + y) * w + f.left as usize + x) * 3;
+                    canvas[d..d + 3].copy_from_slice(&f.buffer[s..s + 3]);
+                }
+            }
+        }
+        let want = png_rgb(&png_dir.join(format!("render/frame_{k:05}.png")));
+        let err: f64 = canvas
+            .iter()
+            .zip(&want)
+            .map(|(a, b)| (*a as f64 - *b as f64).abs())
+            .sum::<f64>()
+            / want.len() as f64;
+        // 255 colours for a picture of a few hundred: mean error of a few levels per channel.
+        assert!(err < 4.0, "frame {k}: mean error {err:.2} levels");
+        k += 1;
+    }
+    assert_eq!(k, 21, "t = 0, 0.05, ..., 1 s");
+    let _ = std::fs::remove_dir_all(&png_dir);
+    let _ = std::fs::remove_dir_all(&gif_dir);
+}
