@@ -321,7 +321,8 @@ impl GltfRecorder {
         let mut materials = Vec::new();
         let mut channels = Vec::new();
         let mut samplers = Vec::new();
-        let time_acc = (frames > 0).then(|| {
+        // The frames' times (only an animation uses them: none for a single frame).
+        let time_acc = (frames > 1).then(|| {
             let (lo, hi) = (self.times[0], self.times[frames - 1]);
             g.accessor(
                 floats(&self.times),

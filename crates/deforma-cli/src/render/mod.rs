@@ -6,7 +6,7 @@
 //! particles as orange dots, the ball as a shaded beach ball whose segments turn with its body
 //! frame, the sea as a lit, shaded mesh, and a caption with the time and the key figures.
 //! Pictures are drawn at twice the size and averaged down (2 × 2 supersampling), which
-//! anti-aliases lines and edges alike.
+//! anti-aliases lines and edges alike (pictures over 2560 × 1440 are drawn at their size).
 
 pub mod camera;
 pub mod encode;
@@ -28,8 +28,12 @@ use raster::{Canvas, Image, Rgb};
 use crate::output::OutputSet;
 use crate::Failure;
 
-/// Supersampling factor per axis.
+/// Supersampling factor per axis, for pictures up to [`SUPERSAMPLE_MAX_PIXELS`].
 pub const SUPERSAMPLE: usize = 2;
+
+/// Bigger pictures than this (2560 × 1440) are drawn at their own size, without
+/// supersampling, to bound memory (16 bytes a canvas pixel).
+pub const SUPERSAMPLE_MAX_PIXELS: usize = 2560 * 1440;
 
 /// The fastest frame rate a GIF is shown at: most viewers slow delays under 2 centiseconds
 /// down to 10, so at higher `--fps` a GIF keeps every k-th frame.
@@ -138,6 +142,8 @@ pub struct FrameSink {
     painter: Painter,
     encoder: Encoder,
     frame: u64,
+    /// Supersampling factor of this sink's canvas.
+    ss: usize,
 }
 
 impl FrameSink {
@@ -153,7 +159,8 @@ impl FrameSink {
             },
             Format::Mp4 => Encoder::Mp4(Box::new(Mp4Pipe::start(w, h, opts.fps)?)),
         };
-        let (cw, ch) = (w * SUPERSAMPLE, h * SUPERSAMPLE);
+        let ss = if w * h <= SUPERSAMPLE_MAX_PIXELS { SUPERSAMPLE } else { 1 };
+        let (cw, ch) = (w * ss, h * ss);
         Ok(FrameSink {
             painter: Painter {
                 cam: Camera::new(&opts.orbit, cw, ch),
@@ -164,13 +171,14 @@ impl FrameSink {
             opts,
             encoder,
             frame: 0,
+            ss,
         })
     }
 
     /// Line width on the canvas, pixels: about 1.2 output pixels at 360 rows, more for bigger
     /// pictures.
     fn line_width(&self) -> f32 {
-        (self.opts.size.1 as f32 / 300.0).max(1.0) * SUPERSAMPLE as f32
+        (self.opts.size.1 as f32 / 300.0).max(1.0) * self.ss as f32
     }
 
     /// Draws the goal net and its ball as they are now and hands the frame to the encoder.
@@ -193,6 +201,8 @@ impl FrameSink {
         let half = 1.6 * (net.rest_position(net.nx - 1, 0)[0]).abs().max(200.0);
         let step = nice_step(half / 8.0);
         let n = (half / step).ceil() as i64;
+        // The grid's edge lines bound it: it spans ±n steps.
+        let half = n as f64 * step;
         let grid = [0.26, 0.29, 0.35];
         for k in -n..=n {
             let c = k as f64 * step;
@@ -220,7 +230,7 @@ impl FrameSink {
         }
         // The goal ball does not rotate in the simulation: a fixed, tilted pattern.
         p.beach_ball(sim.ball_position(), sim.ball.radius, GOAL_BALL_TILT);
-        let mut img = p.canvas.downsample(SUPERSAMPLE);
+        let mut img = p.canvas.downsample(self.ss);
         let b = sim.ball_position();
         let v = sim.ball_velocity();
         let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
@@ -337,7 +347,7 @@ impl FrameSink {
             second.push_str(&format!("  ball y {:.1} speed {:.1}", b.position[1], speed));
         }
         caption_lines.push(second);
-        let mut img = p.canvas.downsample(SUPERSAMPLE);
+        let mut img = p.canvas.downsample(self.ss);
         caption(&mut img, &caption_lines);
         img
     }
