@@ -4,7 +4,7 @@
 //   node scripts/validate-gltf.mjs [--json] FILE...
 //
 // The validator is looked up in .ci/node_modules (install it with
-// `npm install --prefix .ci gltf-validator`), then wherever Node would find it.
+// `npm ci --prefix .ci`, as .ci/run does), then wherever Node would find it.
 // Prints one line per file (errors, warnings, infos, hints) and every error and warning;
 // with --json, the validator's full report of each file as one JSON object per line.
 // Exit status: 0 when no file has an error, 1 when one has, 2 when the validator or a file
@@ -26,7 +26,7 @@ function loadValidator() {
       // try the next place
     }
   }
-  console.error("validate-gltf: the npm package gltf-validator is not installed; run: npm install --prefix .ci gltf-validator");
+  console.error("validate-gltf: the npm package gltf-validator is not installed; run: npm ci --prefix .ci");
   process.exit(2);
 }
 

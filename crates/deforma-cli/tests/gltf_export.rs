@@ -150,7 +150,7 @@ pub fn validate(file: &Path) -> Option<(bool, String)> {
         .unwrap_or(false);
     if !installed || !node {
         eprintln!(
-            "NOTICE: skipping the glTF-Validator check: {} (run `npm install --prefix .ci gltf-validator`, as .ci/run does)",
+            "NOTICE: skipping the glTF-Validator check: {} (run `npm ci --prefix .ci`, as .ci/run does)",
             if node { "gltf-validator is not installed in .ci/node_modules" } else { "node is not installed" }
         );
         return None;
