@@ -322,16 +322,21 @@ impl GltfRecorder {
         let mut channels = Vec::new();
         let mut samplers = Vec::new();
         // The frames' times (only an animation uses them: none for a single frame).
-        let time_acc = (frames > 1).then(|| {
-            let (lo, hi) = (self.times[0], self.times[frames - 1]);
-            g.accessor(
-                floats(&self.times),
-                None,
-                frames,
-                "SCALAR",
-                Some((vec![lo], vec![hi])),
-            )
-        });
+        // The frames' times, made when a track first uses them (none for a single frame, nor
+        // when only the thinned sea is animated).
+        let mut time_acc: Option<usize> = None;
+        let mut all_times = |g: &mut Builder| -> usize {
+            *time_acc.get_or_insert_with(|| {
+                let (lo, hi) = (self.times[0], self.times[frames - 1]);
+                g.accessor(
+                    floats(&self.times),
+                    None,
+                    frames,
+                    "SCALAR",
+                    Some((vec![lo], vec![hi])),
+                )
+            })
+        };
         for m in &self.meshes {
             if m.positions.is_empty() {
                 continue;
@@ -395,16 +400,16 @@ impl GltfRecorder {
             nodes.push(json!({"name": m.name, "mesh": meshes.len() - 1}));
             if mf > 1 {
                 let input = if m.times == self.times {
-                    time_acc
+                    all_times(&mut g)
                 } else {
                     let (lo, hi) = (m.times[0], m.times[mf - 1]);
-                    Some(g.accessor(
+                    g.accessor(
                         floats(&m.times),
                         None,
                         mf,
                         "SCALAR",
                         Some((vec![lo], vec![hi])),
-                    ))
+                    )
                 };
                 // One-hot weights: at kept frame k, target k − 1 is 1 (frame 0: all 0). Stored
                 // sparse (zeros but for the ones), so they grow linearly with the frames.
@@ -449,9 +454,10 @@ impl GltfRecorder {
                     .flat_map(|q| [q[1], q[2], q[3], q[0]])
                     .collect();
                 let r = g.accessor(floats(&r), None, frames, "VEC4", None);
-                samplers.push(json!({"input": time_acc, "output": t, "interpolation": "LINEAR"}));
+                let input = all_times(&mut g);
+                samplers.push(json!({"input": input, "output": t, "interpolation": "LINEAR"}));
                 channels.push(json!({"sampler": samplers.len() - 1, "target": {"node": ball_node, "path": "translation"}}));
-                samplers.push(json!({"input": time_acc, "output": r, "interpolation": "LINEAR"}));
+                samplers.push(json!({"input": input, "output": r, "interpolation": "LINEAR"}));
                 channels.push(json!({"sampler": samplers.len() - 1, "target": {"node": ball_node, "path": "rotation"}}));
             }
         }
