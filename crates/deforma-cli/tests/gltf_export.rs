@@ -176,7 +176,10 @@ fn goal_glb_passes_the_validator_and_matches_the_run() {
     if let Some((ok, report)) = validate(&file) {
         assert!(ok, "glTF-Validator found errors:\n{report}");
         // Not even a warning, an info or a hint (an unused accessor, say).
-        assert!(report.contains("0 errors, 0 warnings, 0 infos, 0 hints"), "{report}");
+        assert!(
+            report.contains("0 errors, 0 warnings, 0 infos, 0 hints"),
+            "{report}"
+        );
     }
     let glb = Glb::parse(&std::fs::read(&file).unwrap());
     let frames = 16;
@@ -351,7 +354,10 @@ fn sea_glb_passes_the_validator_and_matches_the_run() {
     let file = dir.join("scene.glb");
     if let Some((ok, report)) = validate(&file) {
         assert!(ok, "glTF-Validator found errors:\n{report}");
-        assert!(report.contains("0 errors, 0 warnings, 0 infos, 0 hints"), "{report}");
+        assert!(
+            report.contains("0 errors, 0 warnings, 0 infos, 0 hints"),
+            "{report}"
+        );
     }
     let glb = Glb::parse(&std::fs::read(&file).unwrap());
     let frames = 11;

@@ -159,7 +159,11 @@ impl FrameSink {
             },
             Format::Mp4 => Encoder::Mp4(Box::new(Mp4Pipe::start(w, h, opts.fps)?)),
         };
-        let ss = if w * h <= SUPERSAMPLE_MAX_PIXELS { SUPERSAMPLE } else { 1 };
+        let ss = if w * h <= SUPERSAMPLE_MAX_PIXELS {
+            SUPERSAMPLE
+        } else {
+            1
+        };
         let (cw, ch) = (w * ss, h * ss);
         Ok(FrameSink {
             painter: Painter {
