@@ -78,7 +78,10 @@ pub struct GoalSim {
     /// Sub-steps the last step took (the count `sim.substeps = "auto"` chose, or the fixed one).
     pub substeps_taken: u32,
     /// The estimated stability limit of the integrator at the last step, s (a sub-step above it
-    /// is unstable; `inf` for implicit Euler): see [`integrate::stable_step`].
+    /// is unstable; `inf` for implicit Euler): see [`integrate::stable_step`]. It costs a pass
+    /// over the state, so it is only taken when needed: with `sim.substeps = "auto"`, when
+    /// springs broke within [`TEAR_WINDOW`], or when a check fails; otherwise NaN. Call
+    /// [`GoalSim::stiffness_bounds`] and [`integrate::stable_step`] for it at any time.
     pub stability_limit: f64,
     /// Swept-contact impulses of the last step (`contact.mode = "swept"`).
     pub impulses: usize,
@@ -89,8 +92,11 @@ pub struct GoalSim {
     sweep: SweepScratch,
     /// Positions at the start of the present sub-step (swept contact).
     x_prev: Vec3s,
-    /// Positions at the start of the run (work of gravity).
-    x_start: Vec3s,
+    /// Σ x of the net's particles and the ball's centre at the last rebase (work of gravity:
+    /// pinned particles do not move, so `Σ m g·(x − x_start) = m g·(Σx − Σx_start)` for the
+    /// net).
+    sx_start: [f64; 3],
+    ball_start: [f64; 3],
     /// Kinetic plus elastic energy at the start.
     energy0: f64,
     /// Smallest energy worth telling from rest (see [`GoalSim::step`]).
@@ -110,7 +116,7 @@ pub struct GoalSim {
     /// The last monitor pass (at the present state).
     monitor: Monitor,
     /// Partial results of the monitor pass, one per chunk.
-    monitor_parts: Vec<Monitor>,
+    monitor_parts: Vec<MonitorPart>,
     fused: FusedScratch,
     next: State,
     /// Springs over the break force at the start of the (sub-)step, removed at its end.
@@ -152,51 +158,43 @@ pub fn laplacian_bound(net: &Net) -> f64 {
     best + curv * d * d / 4.0
 }
 
-/// One pass over the state: what the divergence check and the stability estimate need.
+/// One pass over the state: what the divergence check and the stability estimate need. It
+/// reads positions and velocities once, as sums a compiler can vectorise; which particle is
+/// non-finite or fastest is looked up only when a message needs it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Monitor {
-    /// First non-finite particle.
-    nonfinite: Option<usize>,
+    /// Some position or velocity is not finite (a sum went non-finite).
+    nonfinite: bool,
     /// Kinetic energy, net and ball.
     kinetic: f64,
-    /// Work done by gravity since the start, Σ m g·(x − x_start).
+    /// Work done by gravity since the last rebase, Σ m g·(x − x_start).
     gravity_work: f64,
-    /// Fastest net particle: speed², index.
-    vmax2: f64,
-    fastest: usize,
-    /// Bounding box of the net's particles.
-    lo: [f64; 3],
-    hi: [f64; 3],
 }
 
 impl Default for Monitor {
     fn default() -> Self {
         Monitor {
-            nonfinite: None,
+            nonfinite: false,
             kinetic: 0.0,
             gravity_work: 0.0,
-            vmax2: 0.0,
-            fastest: 0,
-            lo: [f64::INFINITY; 3],
-            hi: [f64::NEG_INFINITY; 3],
         }
     }
 }
 
-impl Monitor {
-    fn merge(&mut self, o: &Monitor) {
-        if self.nonfinite.is_none() {
-            self.nonfinite = o.nonfinite;
-        }
-        self.kinetic += o.kinetic;
-        self.gravity_work += o.gravity_work;
-        if o.vmax2 > self.vmax2 {
-            self.vmax2 = o.vmax2;
-            self.fastest = o.fastest;
-        }
-        for a in 0..3 {
-            self.lo[a] = self.lo[a].min(o.lo[a]);
-            self.hi[a] = self.hi[a].max(o.hi[a]);
+/// One chunk's share of a [`Monitor`] pass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct MonitorPart {
+    /// Σ |v|² over the chunk's net particles.
+    v2: f64,
+    /// Σ x per axis.
+    sx: [f64; 3],
+}
+
+impl Default for MonitorPart {
+    fn default() -> Self {
+        MonitorPart {
+            v2: 0.0,
+            sx: [0.0; 3],
         }
     }
 }
@@ -277,7 +275,6 @@ impl GoalSim {
         let initial_springs = net.live_springs();
         let window = ((TEAR_WINDOW / scene.sim.dt).ceil() as usize).clamp(1, 1_000_000);
         let smin = net.spacing[0].min(net.spacing[1]);
-        let x_start = state.x.clone();
         let n_all = n + 1;
         Ok(GoalSim {
             contact: Contact::new(&scene.contact_or_default()),
@@ -306,7 +303,8 @@ impl GoalSim {
             implicit: ImplicitEuler::default(),
             sweep: SweepScratch::default(),
             x_prev: integrate::zeros3(n_all),
-            x_start,
+            sx_start: [0.0; 3],
+            ball_start: [0.0; 3],
             energy0: 0.0,
             // One spring stretched by a thousandth of the spacing: motion below is rest.
             energy_floor: 0.5 * net.stiffness * (1e-3 * smin).powi(2),
@@ -318,7 +316,7 @@ impl GoalSim {
             deg: Vec::new(),
             lambda_l: laplacian_bound(&net),
             monitor: Monitor::default(),
-            monitor_parts: vec![Monitor::default(); n_all.div_ceil(MONITOR_CHUNK)],
+            monitor_parts: vec![MonitorPart::default(); n.div_ceil(MONITOR_CHUNK).max(1)],
             fused: FusedScratch::default(),
             next: State::zeros(n + 1),
             pending_tear: Vec::new(),
@@ -342,8 +340,10 @@ impl GoalSim {
     /// and elastic energy of the state at the last rebase and the work gravity did since.
     pub fn rebase(&mut self) {
         self.update_degrees();
-        for (d, s) in self.x_start.iter_mut().zip(&self.state.x) {
-            d.copy_from_slice(s);
+        let n = self.net.len();
+        for a in 0..3 {
+            self.sx_start[a] = self.state.x[a][..n].iter().sum();
+            self.ball_start[a] = self.state.x[a][n];
         }
         self.monitor = self.scan();
         self.energy0 = self.net_kinetic_energy()
@@ -391,14 +391,14 @@ impl GoalSim {
         let m = self.net.node_mass;
         let big_m = self.ball.mass;
         let (k, kd) = (self.net.stiffness, self.net.damping);
-        let mon = &self.monitor;
+        let (lo, hi, vmax2) = self.extent();
         let c = self.ball_position();
         let vb = self.ball_velocity();
         let reach = self.contact.activation_distance
-            + self.dt * ((vb[0] * vb[0] + vb[1] * vb[1] + vb[2] * vb[2]).sqrt() + mon.vmax2.sqrt());
+            + self.dt * ((vb[0] * vb[0] + vb[1] * vb[1] + vb[2] * vb[2]).sqrt() + vmax2.sqrt());
         let gap2: f64 = (0..3)
             .map(|a| {
-                let g = (mon.lo[a] - c[a]).max(c[a] - mon.hi[a]).max(0.0);
+                let g = (lo[a] - c[a]).max(c[a] - hi[a]).max(0.0);
                 g * g
             })
             .sum();
@@ -474,12 +474,20 @@ impl GoalSim {
             // energy budget from the state the run really starts from.
             self.rebase();
         }
-        let bounds = self.stiffness_bounds();
-        self.stability_limit = integrate::stable_step(self.integrator, &bounds);
-        let subs = match self.substeps {
+        // The bounds cost a pass over the state: taken when "auto" needs them or springs broke
+        // lately (the tearing check's gate), else only if a check asks (see `limit`).
+        self.stability_limit = f64::NAN;
+        let mut subs = match self.substeps {
             Substeps::Fixed(k) => k.max(1),
-            Substeps::Auto => integrate::auto_substeps(self.integrator, self.dt, &bounds),
+            Substeps::Auto => 1,
         };
+        if self.substeps == Substeps::Auto || self.tear_sum > 0 {
+            let bounds = self.stiffness_bounds();
+            self.stability_limit = integrate::stable_step(self.integrator, &bounds);
+            if self.substeps == Substeps::Auto {
+                subs = integrate::auto_substeps(self.integrator, self.dt, &bounds);
+            }
+        }
         self.substeps_taken = subs;
         let h = self.dt / subs as f64;
         let mut info = StepInfo::default();
@@ -612,45 +620,27 @@ impl GoalSim {
         k
     }
 
-    /// One pass over the state (see [`Monitor`]), in fixed chunks.
+    /// One pass over the state (see [`Monitor`]), in fixed chunks summed in order.
     fn scan(&mut self) -> Monitor {
         let n = self.net.len();
-        let n_all = n + 1;
-        let (x, v, x0) = (&self.state.x, &self.state.v, &self.x_start);
-        let g = self.gravity;
-        let (inv_mass, m_node, m_ball) = (&self.inv_mass, self.net.node_mass, self.ball.mass);
-        let chunk = |c: usize, out: &mut Monitor| {
-            let mut m = Monitor::default();
-            for p in c * MONITOR_CHUNK..((c + 1) * MONITOR_CHUNK).min(n_all) {
-                let (px, pv) = ([x[0][p], x[1][p], x[2][p]], [v[0][p], v[1][p], v[2][p]]);
-                if m.nonfinite.is_none() && !px.iter().chain(&pv).all(|u| u.is_finite()) {
-                    m.nonfinite = Some(p);
-                }
-                let mass = if p == n {
-                    m_ball
-                } else if inv_mass[p] > 0.0 {
-                    m_node
-                } else {
-                    0.0
-                };
-                let v2 = pv[0] * pv[0] + pv[1] * pv[1] + pv[2] * pv[2];
-                m.kinetic += 0.5 * mass * v2;
-                m.gravity_work += mass * (0..3).map(|a| g[a] * (px[a] - x0[a][p])).sum::<f64>();
-                if p < n {
-                    if v2 > m.vmax2 {
-                        m.vmax2 = v2;
-                        m.fastest = p;
-                    }
-                    for a in 0..3 {
-                        m.lo[a] = m.lo[a].min(px[a]);
-                        m.hi[a] = m.hi[a].max(px[a]);
-                    }
-                }
+        let (x, v) = (&self.state.x, &self.state.v);
+        let chunk = |c: usize, out: &mut MonitorPart| {
+            let r = c * MONITOR_CHUNK..((c + 1) * MONITOR_CHUNK).min(n);
+            let mut m = MonitorPart::default();
+            for a in 0..3 {
+                m.sx[a] = x[a][r.clone()].iter().sum();
             }
+            let (vx, vy, vz) = (&v[0][r.clone()], &v[1][r.clone()], &v[2][r]);
+            m.v2 = vx
+                .iter()
+                .zip(vy)
+                .zip(vz)
+                .map(|((a, b), c)| a * a + b * b + c * c)
+                .sum();
             *out = m;
         };
         let parts = &mut self.monitor_parts;
-        if n_all >= PARALLEL_THRESHOLD {
+        if n >= PARALLEL_THRESHOLD {
             parts
                 .par_iter_mut()
                 .enumerate()
@@ -659,10 +649,89 @@ impl GoalSim {
             parts.iter_mut().enumerate().for_each(|(c, o)| chunk(c, o));
         }
         let mut total = Monitor::default();
+        let (mut v2, mut sx) = (0.0, [0.0; 3]);
         for p in parts.iter() {
-            total.merge(p);
+            v2 += p.v2;
+            for a in 0..3 {
+                sx[a] += p.sx[a];
+            }
         }
+        let (c, vb) = (self.ball_position(), self.ball_velocity());
+        let (m, big_m, g) = (self.net.node_mass, self.ball.mass, self.gravity);
+        total.kinetic =
+            0.5 * m * v2 + 0.5 * big_m * (vb[0] * vb[0] + vb[1] * vb[1] + vb[2] * vb[2]);
+        total.gravity_work = (0..3)
+            .map(|a| g[a] * (m * (sx[a] - self.sx_start[a]) + big_m * (c[a] - self.ball_start[a])))
+            .sum();
+        // A NaN or infinity anywhere makes its sum non-finite (0 × inf included).
+        total.nonfinite = !(v2.is_finite()
+            && sx.iter().all(|u| u.is_finite())
+            && c.iter().chain(&vb).all(|u| u.is_finite()));
         total
+    }
+
+    /// The net's bounding box and its particles' largest speed² (min and max are exact in
+    /// any order: the same bits whatever the thread count).
+    fn extent(&self) -> ([f64; 3], [f64; 3], f64) {
+        let n = self.net.len();
+        let (x, v) = (&self.state.x, &self.state.v);
+        let part = |r: std::ops::Range<usize>| {
+            let mut lo = [f64::INFINITY; 3];
+            let mut hi = [f64::NEG_INFINITY; 3];
+            for a in 0..3 {
+                for &u in &x[a][r.clone()] {
+                    lo[a] = lo[a].min(u);
+                    hi[a] = hi[a].max(u);
+                }
+            }
+            let top = r
+                .map(|p| v[0][p] * v[0][p] + v[1][p] * v[1][p] + v[2][p] * v[2][p])
+                .fold(0.0, f64::max);
+            (lo, hi, top)
+        };
+        let merge = |a: ([f64; 3], [f64; 3], f64), b: ([f64; 3], [f64; 3], f64)| {
+            (
+                [a.0[0].min(b.0[0]), a.0[1].min(b.0[1]), a.0[2].min(b.0[2])],
+                [a.1[0].max(b.1[0]), a.1[1].max(b.1[1]), a.1[2].max(b.1[2])],
+                a.2.max(b.2),
+            )
+        };
+        if n >= PARALLEL_THRESHOLD {
+            (0..n.div_ceil(MONITOR_CHUNK))
+                .into_par_iter()
+                .map(|c| part(c * MONITOR_CHUNK..((c + 1) * MONITOR_CHUNK).min(n)))
+                .reduce(|| part(0..0), merge)
+        } else {
+            part(0..n)
+        }
+    }
+
+    /// The estimated stability limit of the present state, computed if this step has not yet.
+    fn limit(&mut self) -> f64 {
+        if self.stability_limit.is_nan() {
+            self.stability_limit =
+                integrate::stable_step(self.integrator, &self.stiffness_bounds());
+        }
+        self.stability_limit
+    }
+
+    /// The first particle (the ball last) with a non-finite position or velocity.
+    fn first_nonfinite(&self) -> Option<usize> {
+        (0..self.state.len()).find(|&p| {
+            let (x, v) = (self.state.position(p), self.state.velocity(p));
+            !x.iter().chain(&v).all(|u| u.is_finite())
+        })
+    }
+
+    /// The fastest net particle.
+    fn fastest(&self) -> usize {
+        let v = &self.state.v;
+        (0..self.net.len())
+            .max_by(|&a, &b| {
+                let s = |p: usize| v[0][p] * v[0][p] + v[1][p] * v[1][p] + v[2][p] * v[2][p];
+                s(a).total_cmp(&s(b))
+            })
+            .unwrap_or(0)
     }
 
     fn who(&self, p: usize) -> String {
@@ -701,11 +770,11 @@ impl GoalSim {
     }
 
     /// Stage 5: the checks of [`GoalSim::step`].
-    fn check(&self, h: f64) -> Result<(), SimError> {
-        let mon = &self.monitor;
+    fn check(&mut self, h: f64) -> Result<(), SimError> {
+        let mon = self.monitor;
         // The fused step's own finiteness check must agree with the monitor's.
-        debug_assert!(!self.known_finite || mon.nonfinite.is_none());
-        if let Some(p) = mon.nonfinite {
+        debug_assert!(!self.known_finite || !mon.nonfinite);
+        if let Some(p) = mon.nonfinite.then(|| self.first_nonfinite()).flatten() {
             let (x, v) = (self.state.position(p), self.state.velocity(p));
             let (what, value) = if x.iter().all(|u| u.is_finite()) {
                 ("velocity", v)
@@ -724,7 +793,15 @@ impl GoalSim {
         let avail = (self.energy0 + mon.gravity_work).max(0.0);
         let bound = ENERGY_FACTOR * avail + self.energy_floor;
         if mon.kinetic > bound {
-            let vmax = mon.vmax2.sqrt();
+            self.limit();
+            let fastest = self.fastest();
+            let vmax = self
+                .state
+                .velocity(fastest)
+                .iter()
+                .map(|u| u * u)
+                .sum::<f64>()
+                .sqrt();
             let vlim = (2.0 * bound / self.net.node_mass).sqrt();
             return Err(self.diverged(format!(
                 "the kinetic energy {:.4e} exceeds {ENERGY_FACTOR} x the energy the scene ever had \
@@ -735,13 +812,13 @@ impl GoalSim {
                 avail,
                 self.energy0,
                 mon.gravity_work,
-                self.who(mon.fastest),
+                self.who(fastest),
                 self.limit_note(h)
             )));
         }
         let tear_limit =
             ((TEAR_FRACTION * self.initial_springs as f64).ceil() as usize).max(TEAR_MIN);
-        if self.tear_sum >= tear_limit && h > self.stability_limit {
+        if self.tear_sum >= tear_limit && h > self.limit() {
             let window = self.tear_ring.len().min(self.steps as usize) as f64 * self.dt;
             return Err(self.diverged(format!(
                 "runaway tearing: {} springs broke in the last {window:.3} s (of {} at the start) \
