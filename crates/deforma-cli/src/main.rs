@@ -1,9 +1,13 @@
 //! `deforma`: run, inspect, study, benchmark and export the deforma simulations.
 
 mod bench;
+mod gltf;
+mod obj;
 mod output;
 mod plot;
+mod render;
 mod run;
+mod sea;
 mod study;
 
 use std::path::PathBuf;
