@@ -138,7 +138,10 @@ fn the_same_bits_with_one_thread_or_several() {
     // Each point is computed on its own from the same tables: the thread count cannot matter.
     let waves = sea();
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| {
             let mut map = HeightMap::new(200, 150, [3000.0, 2000.0]);
             map.update(&waves, 3.25);
@@ -147,7 +150,13 @@ fn the_same_bits_with_one_thread_or_several() {
     };
     let (a, b) = (run(1), run(4));
     for axis in 0..3 {
-        assert!(a.pos[axis].iter().zip(&b.pos[axis]).all(|(x, y)| x.to_bits() == y.to_bits()));
-        assert!(a.normal[axis].iter().zip(&b.normal[axis]).all(|(x, y)| x.to_bits() == y.to_bits()));
+        assert!(a.pos[axis]
+            .iter()
+            .zip(&b.pos[axis])
+            .all(|(x, y)| x.to_bits() == y.to_bits()));
+        assert!(a.normal[axis]
+            .iter()
+            .zip(&b.normal[axis])
+            .all(|(x, y)| x.to_bits() == y.to_bits()));
     }
 }
