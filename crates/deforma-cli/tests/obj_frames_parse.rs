@@ -171,6 +171,36 @@ fn a_sea_frame_parses_back_and_matches_the_formula() {
             let r = ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2) + (p[2] - c[2]).powi(2)).sqrt();
             assert!((r - 50.0).abs() < 1e-3, "sphere radius {r}");
         }
+        // Faces wind counter-clockwise seen from outside: the sea's face up, the ball's face
+        // away from its centre; and each corner's normal agrees with its face.
+        let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+        let cross = |a: [f64; 3], b: [f64; 3]| {
+            [
+                a[1] * b[2] - a[2] * b[1],
+                a[2] * b[0] - a[0] * b[2],
+                a[0] * b[1] - a[1] * b[0],
+            ]
+        };
+        let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        for (ob, corners) in &o.f {
+            let p: Vec<[f64; 3]> = corners.iter().map(|&(v, _)| o.v[v]).collect();
+            let n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+            let out = if *ob == 0 {
+                [0.0, 1.0, 0.0]
+            } else {
+                sub([0, 1, 2].map(|a| (p[0][a] + p[1][a] + p[2][a]) / 3.0), c)
+            };
+            assert!(
+                dot(n, out) > 0.0,
+                "object {ob}: face {corners:?} winds the wrong way"
+            );
+            for &(_, vn) in corners {
+                assert!(
+                    dot(n, o.vn[vn]) > 0.0,
+                    "object {ob}: normal against its face"
+                );
+            }
+        }
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
