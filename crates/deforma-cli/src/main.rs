@@ -1,9 +1,14 @@
 //! `deforma`: run, inspect, study, benchmark and export the deforma simulations.
 
+mod bench;
+mod gltf;
 mod obj;
 mod output;
+mod plot;
+mod render;
 mod run;
 mod sea;
+mod study;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -35,6 +40,11 @@ enum Command {
     Keys,
     /// Run a scene and print what happened.
     Run(run::RunArgs),
+    /// Sweep one parameter of a scene: a run per value, in parallel, a row each.
+    #[command(after_help = study::help())]
+    Study(study::StudyArgs),
+    /// Time the net's step for each layout and size (the report's cost tables).
+    Bench(bench::BenchArgs),
 }
 
 /// An error and the exit status it gives.
@@ -103,6 +113,8 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Run(args) => run::run(&args),
+        Command::Study(args) => study::study(&args),
+        Command::Bench(args) => bench::bench(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -12,8 +12,11 @@ use std::fmt::Write as _;
 use deforma::scene::Scene;
 use deforma::waves::{HeightMap, SeaSim, SeaSummary, WaveKind};
 
+use crate::gltf::GltfRecorder;
 use crate::obj::{FrameFormat, FrameWriter, ObjText};
 use crate::output::OutputSet;
+use crate::render::FrameSink;
+use crate::run::Export;
 use crate::run::RunArgs;
 use crate::Failure;
 
@@ -24,6 +27,14 @@ pub const SERIES_HEADER: &str =
 struct Outputs {
     series: String,
     frames: Option<(FrameWriter, HeightMap)>,
+    /// `--render` and `--export gltf`: the map displaced to each frame's time, and the sinks.
+    pictures: Option<Pictures>,
+}
+
+struct Pictures {
+    map: HeightMap,
+    sink: Option<FrameSink>,
+    gltf: Option<GltfRecorder>,
 }
 
 impl Outputs {
@@ -55,6 +66,15 @@ impl Outputs {
             }
             writer.write(&obj.finish())?;
         }
+        if let Some(pics) = &mut self.pictures {
+            pics.map.update(&sim.waves, t);
+            if let Some(s) = &mut pics.sink {
+                s.sea_frame(&pics.map, ball.as_ref(), t, sim.waves.len())?;
+            }
+            if let Some(g) = &mut pics.gltf {
+                g.sea_frame(&pics.map, ball.as_ref(), t);
+            }
+        }
         Ok(())
     }
 }
@@ -73,6 +93,20 @@ pub fn run_sea(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
             frames: match args.frames {
                 Some(FrameFormat::Obj) => Some((FrameWriter::new(dir)?, sim.map.clone())),
                 None => None,
+            },
+            pictures: {
+                let sink = args.frame_sink(scene)?;
+                let gltf = (args.export == Some(Export::Gltf)).then(|| {
+                    let mut g =
+                        GltfRecorder::for_sea(&sim.map, sim.ball.as_ref(), &scene.name, args.fps);
+                    g.set_camera(&args.orbit(scene), args.aspect());
+                    g
+                });
+                (sink.is_some() || gltf.is_some()).then(|| Pictures {
+                    map: sim.map.clone(),
+                    sink,
+                    gltf,
+                })
             },
         }),
         None => None,
@@ -97,10 +131,25 @@ pub fn run_sea(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
     let summary = sim.summary(&scene.name);
     let json = serde_json::to_string(&summary).expect("summary serialises");
     let mut frames_written = None;
+    let mut wrote: Vec<String> = Vec::new();
     if let (Some(dir), Some(o)) = (&args.out, outputs) {
         let mut out = OutputSet::default();
         out.add("summary.json", format!("{json}\n").into_bytes());
         out.add("series.csv", o.series.into_bytes());
+        if let Some(pics) = o.pictures {
+            if let Some(s) = pics.sink {
+                wrote.push(s.finish(&mut out)?);
+            }
+            if let Some(g) = pics.gltf {
+                let bytes = g.to_glb();
+                wrote.push(format!(
+                    "scene.glb ({} frames, {} KiB)",
+                    g.frames(),
+                    bytes.len().div_ceil(1024)
+                ));
+                out.add("scene.glb", bytes);
+            }
+        }
         out.commit(dir)?;
         if let Some((writer, _)) = o.frames {
             frames_written = Some(writer.commit()?);
@@ -117,6 +166,9 @@ pub fn run_sea(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
                     dir.display()
                 ),
                 None => println!("wrote {}/summary.json and series.csv", dir.display()),
+            }
+            for w in &wrote {
+                println!("wrote {}/{w}", dir.display());
             }
         }
     }
