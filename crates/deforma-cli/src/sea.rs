@@ -1,6 +1,7 @@
 //! `deforma run` for a sea scene: steps the waves and the beach ball, prints a summary (or one
 //! JSON object), and with `--out DIR` writes summary.json, series.csv and, with
-//! `--frames obj`, one OBJ per frame.
+//! `--frames obj`, one OBJ per frame (`--render` pictures and `--export gltf` take the same
+//! frames).
 //!
 //! Output frame k is the state at exactly t = k / fps: the waves are kinematic, so the height
 //! map is displaced to t itself, and the ball is taken there by [`SeaSim::ball_at`] (exact for
@@ -26,14 +27,14 @@ pub const SERIES_HEADER: &str =
 
 struct Outputs {
     series: String,
-    frames: Option<(FrameWriter, HeightMap)>,
-    /// `--render` and `--export gltf`: the map displaced to each frame's time, and the sinks.
-    pictures: Option<Pictures>,
-}
-
-struct Pictures {
-    map: HeightMap,
+    /// The map displaced to each frame's time, when a frame output needs it (the simulator's
+    /// own map stays at its step's time).
+    map: Option<HeightMap>,
+    /// `--frames obj`.
+    frames: Option<FrameWriter>,
+    /// `--render`.
     sink: Option<FrameSink>,
+    /// `--export gltf`.
     gltf: Option<GltfRecorder>,
 }
 
@@ -57,8 +58,11 @@ impl Outputs {
                 let _ = writeln!(self.series, "{t},,,,,,,,");
             }
         }
-        if let Some((writer, map)) = &mut self.frames {
-            map.update(&sim.waves, t);
+        let Some(map) = &mut self.map else {
+            return Ok(());
+        };
+        map.update(&sim.waves, t);
+        if let Some(writer) = &mut self.frames {
             let mut obj = ObjText::new(&format!("frame {} at t = {t} s", writer.len()));
             obj.sea(map);
             if let Some(b) = &ball {
@@ -66,14 +70,11 @@ impl Outputs {
             }
             writer.write(&obj.finish())?;
         }
-        if let Some(pics) = &mut self.pictures {
-            pics.map.update(&sim.waves, t);
-            if let Some(s) = &mut pics.sink {
-                s.sea_frame(&pics.map, ball.as_ref(), t, sim.waves.len())?;
-            }
-            if let Some(g) = &mut pics.gltf {
-                g.sea_frame(&pics.map, ball.as_ref(), t);
-            }
+        if let Some(s) = &mut self.sink {
+            s.sea_frame(map, ball.as_ref(), t, sim.waves.len())?;
+        }
+        if let Some(g) = &mut self.gltf {
+            g.sea_frame(map, ball.as_ref(), t);
         }
         Ok(())
     }
@@ -88,27 +89,27 @@ pub fn run_sea(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
     let frame_count = (end * args.fps + 1e-6).floor() as u64 + 1;
     let frame_time = |k: u64| k as f64 / args.fps;
     let mut outputs = match &args.out {
-        Some(dir) => Some(Outputs {
-            series: String::from(SERIES_HEADER),
-            frames: match args.frames {
-                Some(FrameFormat::Obj) => Some((FrameWriter::new(dir)?, sim.map.clone())),
+        Some(dir) => {
+            let frames = match args.frames {
+                Some(FrameFormat::Obj) => Some(FrameWriter::new(dir)?),
                 None => None,
-            },
-            pictures: {
-                let sink = args.frame_sink(scene)?;
-                let gltf = (args.export == Some(Export::Gltf)).then(|| {
-                    let mut g =
-                        GltfRecorder::for_sea(&sim.map, sim.ball.as_ref(), &scene.name, args.fps);
-                    g.set_camera(&args.orbit(scene), args.aspect());
-                    g
-                });
-                (sink.is_some() || gltf.is_some()).then(|| Pictures {
-                    map: sim.map.clone(),
-                    sink,
-                    gltf,
-                })
-            },
-        }),
+            };
+            let sink = args.frame_sink(scene)?;
+            let gltf = (args.export == Some(Export::Gltf)).then(|| {
+                let mut g =
+                    GltfRecorder::for_sea(&sim.map, sim.ball.as_ref(), &scene.name, args.fps);
+                g.set_camera(&args.orbit(scene), args.aspect());
+                g
+            });
+            let needs_map = frames.is_some() || sink.is_some() || gltf.is_some();
+            Some(Outputs {
+                series: String::from(SERIES_HEADER),
+                map: needs_map.then(|| sim.map.clone()),
+                frames,
+                sink,
+                gltf,
+            })
+        }
         None => None,
     };
     let mut k = 0u64;
@@ -136,22 +137,20 @@ pub fn run_sea(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
         let mut out = OutputSet::default();
         out.add("summary.json", format!("{json}\n").into_bytes());
         out.add("series.csv", o.series.into_bytes());
-        if let Some(pics) = o.pictures {
-            if let Some(s) = pics.sink {
-                wrote.push(s.finish(&mut out)?);
-            }
-            if let Some(g) = pics.gltf {
-                let bytes = g.to_glb();
-                wrote.push(format!(
-                    "scene.glb ({} frames, {} KiB)",
-                    g.frames(),
-                    bytes.len().div_ceil(1024)
-                ));
-                out.add("scene.glb", bytes);
-            }
+        if let Some(s) = o.sink {
+            wrote.push(s.finish(&mut out)?);
+        }
+        if let Some(g) = o.gltf {
+            let bytes = g.to_glb();
+            wrote.push(format!(
+                "scene.glb ({} frames, {} KiB)",
+                g.frames(),
+                bytes.len().div_ceil(1024)
+            ));
+            out.add("scene.glb", bytes);
         }
         out.commit(dir)?;
-        if let Some((writer, _)) = o.frames {
+        if let Some(writer) = o.frames {
             frames_written = Some(writer.commit()?);
         }
     }
