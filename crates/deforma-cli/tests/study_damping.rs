@@ -49,8 +49,11 @@ fn rest_times_fall_as_damping_rises() {
     // structural node with 4 springs) and diverges: an error row with the simulator's message.
     let last = rows.last().unwrap();
     assert_eq!(last["outcome"], "error", "{last}");
+    // Divergence detection (issue 7) stops it when its energy passes the scene's budget,
+    // before it reaches NaN; either message says the run blew up.
+    let err = last["error"].as_str().unwrap_or("");
     assert!(
-        last["error"].as_str().unwrap_or("").contains("non-finite"),
+        err.contains("diverged") || err.contains("non-finite"),
         "{last}"
     );
     assert!(last["rest_time"].is_null() && last["max_deflection"].is_null());
