@@ -281,7 +281,10 @@ fn a_failed_run_leaves_no_frames() {
     ]);
     assert_eq!(rc, 1, "{err}");
     // Divergence detection stops it before any value turns NaN; either message names the step.
-    assert!(err.contains("non-finite") || err.contains("diverged"), "{err}");
+    assert!(
+        err.contains("non-finite") || err.contains("diverged"),
+        "{err}"
+    );
     assert!(err.contains("step "), "{err}");
     let left: Vec<_> = std::fs::read_dir(dir.join("frames"))
         .map(|r| r.flatten().collect())
