@@ -1,9 +1,11 @@
 //! `deforma`: run, inspect, study, benchmark and export the deforma simulations.
 
 mod bench;
+mod gltf;
 mod obj;
 mod output;
 mod plot;
+mod render;
 mod run;
 mod sea;
 mod study;

@@ -42,7 +42,11 @@ fn a_failing_integrator_is_an_error_row() {
         let r = rows.iter().find(|r| r["value"] == name).unwrap();
         assert_eq!(r["outcome"], "error", "{r}");
         let msg = r["error"].as_str().unwrap();
-        assert!(msg.contains("non-finite") && msg.contains("step"), "{r}");
+        // Divergence detection (issue 7) usually stops it before NaN: either message.
+        assert!(
+            (msg.contains("diverged") || msg.contains("non-finite")) && msg.contains("step"),
+            "{r}"
+        );
         assert!(
             r["max_deflection"].is_null() && r["broken"].is_null(),
             "{r}"
