@@ -601,12 +601,15 @@ pub fn run(opts: Options) -> Result<(), String> {
             app.figures.steps_last_frame = 0;
             app.figures.realtime = 0.0;
         }
-        let inst = 1000.0 / input.elapsed_time.max(1e-3);
-        app.figures.fps = if app.figures.fps == 0.0 {
-            inst
-        } else {
-            0.9 * app.figures.fps + 0.1 * inst
-        };
+        // Frames under a millisecond are a headless page's virtual time, not a frame rate.
+        if input.elapsed_time >= 1.0 {
+            let inst = 1000.0 / input.elapsed_time;
+            app.figures.fps = if app.figures.fps == 0.0 {
+                inst
+            } else {
+                0.9 * app.figures.fps + 0.1 * inst
+            };
+        }
         // 4. Draw.
         app.refresh_geometry();
         let screen = input.screen();
