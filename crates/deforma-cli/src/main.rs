@@ -76,7 +76,11 @@ pub fn load_scene(spec: &str, set: &[String]) -> Result<Scene, Failure> {
             .map_err(|e| Failure::Input(format!("cannot read scene file {spec}: {e}")))?;
         let mut s = Scene::from_toml_with(&text, set)
             .map_err(|e| Failure::Input(format!("{spec}: {e}")))?;
-        if !text.contains("name") {
+        let named = text
+            .parse::<toml::Table>()
+            .map(|t| t.contains_key("name"))
+            .unwrap_or(false);
+        if !named {
             s.name = path
                 .file_stem()
                 .map(|n| n.to_string_lossy().into_owned())

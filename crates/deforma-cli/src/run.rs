@@ -67,16 +67,33 @@ pub enum Export {
 impl RunArgs {
     /// Steps to run for a scene.
     pub fn steps_for(&self, scene: &Scene) -> Result<u64, Failure> {
-        if let Some(s) = self.steps {
-            return Ok(s);
+        let max = deforma::scene::MAX_STEPS;
+        let steps = match (self.steps, self.duration) {
+            (Some(s), _) => s,
+            (None, Some(d)) if !(d.is_finite() && d >= 0.0) => {
+                return Err(Failure::Input(format!(
+                    "--duration {d}: must be a finite number of seconds >= 0"
+                )))
+            }
+            (None, Some(d)) => {
+                let n = (d / scene.sim.dt).round();
+                if n > max as f64 {
+                    return Err(Failure::Input(format!(
+                        "--duration {}: that is {n:.3e} steps of sim.dt = {}; at most {max} steps in a run",
+                        deforma::scene::num(d),
+                        deforma::scene::num(scene.sim.dt)
+                    )));
+                }
+                n as u64
+            }
+            (None, None) => scene.steps(),
+        };
+        if steps > max {
+            return Err(Failure::Input(format!(
+                "--steps {steps}: at most {max} steps in a run"
+            )));
         }
-        match self.duration {
-            Some(d) if !(d.is_finite() && d >= 0.0) => Err(Failure::Input(format!(
-                "--duration {d}: must be a finite number of seconds >= 0"
-            ))),
-            Some(d) => Ok((d / scene.sim.dt).round() as u64),
-            None => Ok(scene.steps()),
-        }
+        Ok(steps)
     }
 
     /// Checks the flags that do not depend on the scene.
@@ -144,28 +161,44 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
     }
 }
 
-/// Steps at which output frames fall: frame k at the step nearest to time k / fps.
-pub fn frame_steps(steps: u64, dt: f64, fps: f64) -> Vec<u64> {
-    let mut out = Vec::new();
-    let mut k = 0u64;
-    loop {
-        let s = (k as f64 / (fps * dt)).round() as u64;
-        if s > steps {
-            break;
+/// The steps at which output frames fall: frame k at the step nearest to time k / fps (one
+/// frame per step at most), found one at a time so a long run costs no memory up front.
+#[derive(Debug, Clone, Copy)]
+pub struct FrameClock {
+    /// fps · dt: output frames per step.
+    per_step: f64,
+    /// The step of the next frame.
+    next: u64,
+}
+
+impl FrameClock {
+    /// A clock for steps of `dt` seconds and `fps` frames per second; frame 0 is step 0.
+    pub fn new(dt: f64, fps: f64) -> FrameClock {
+        FrameClock {
+            per_step: fps * dt,
+            next: 0,
         }
-        if out.last() != Some(&s) {
-            out.push(s);
-        }
-        k += 1;
     }
-    out
+
+    /// Whether step `s` (steps taken so far) is a frame; advances past it if so. Call with
+    /// steps in increasing order.
+    pub fn is_frame(&mut self, s: u64) -> bool {
+        if s < self.next {
+            return false;
+        }
+        // The first frame k whose step round(k / per_step) lies beyond s, and its step.
+        let k = ((s as f64 + 0.5) * self.per_step).ceil();
+        self.next = ((k / self.per_step).round() as u64).max(s + 1);
+        true
+    }
 }
 
 fn run_goal(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
     let steps = args.steps_for(scene)?;
     let mut sim = GoalSim::new(scene)?;
+    sim.set_horizon(steps as f64 * sim.dt);
     let mut rec = GoalRecorder::new(&sim);
-    let frames = frame_steps(steps, sim.dt, args.fps);
+    let mut clock = FrameClock::new(sim.dt, args.fps);
     let mut series = String::from(
         "time,ball_x,ball_y,ball_z,ball_vx,ball_vy,ball_vz,contacts,broken,kinetic_energy,deflection,max_deflection,cg_iterations,substeps\n",
     );
@@ -184,7 +217,6 @@ fn run_goal(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
         }
         Ok(())
     };
-    let mut next = 0usize;
     let row = |sim: &GoalSim, rec: &GoalRecorder, series: &mut String| {
         let p = sim.ball_position();
         let v = sim.ball_velocity();
@@ -225,22 +257,20 @@ fn run_goal(args: &RunArgs, scene: &Scene) -> Result<(), Failure> {
         }
         Ok(())
     };
-    if args.out.is_some() && frames.first() == Some(&0) {
+    if args.out.is_some() && clock.is_frame(0) {
         row(&sim, &rec, &mut series);
         picture(&sim)?;
         obj_frame(&sim, &mut obj_frames)?;
-        next = 1;
     }
     let mut stats = StepStats::default();
     for _ in 0..steps {
         sim.step()?;
         stats.observe(&sim);
         rec.observe(&sim);
-        if args.out.is_some() && next < frames.len() && sim.steps == frames[next] {
+        if args.out.is_some() && clock.is_frame(sim.steps) {
             row(&sim, &rec, &mut series);
             picture(&sim)?;
             obj_frame(&sim, &mut obj_frames)?;
-            next += 1;
         }
     }
     let summary = rec.summary(&sim, &scene.name);
@@ -380,5 +410,38 @@ impl StepStats {
                 sim.cg_max_iterations
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::FrameClock;
+
+    /// The frames the clock gives over `steps` steps.
+    fn frames(dt: f64, fps: f64, steps: u64) -> Vec<u64> {
+        let mut c = FrameClock::new(dt, fps);
+        (0..=steps).filter(|&s| c.is_frame(s)).collect()
+    }
+
+    #[test]
+    fn frame_k_is_the_step_nearest_k_over_fps() {
+        for (dt, fps, steps) in [
+            (0.001, 60.0, 3000),
+            (0.001, 30.0, 1000),
+            (0.004, 25.0, 999),
+            (0.005, 7.0, 400),
+        ] {
+            let mut expect: Vec<u64> = (0..)
+                .map(|k: u64| (k as f64 / (fps * dt)).round() as u64)
+                .take_while(|&s| s <= steps)
+                .collect();
+            expect.dedup();
+            assert_eq!(frames(dt, fps, steps), expect, "dt {dt} fps {fps}");
+        }
+    }
+
+    #[test]
+    fn more_frames_than_steps_gives_every_step_once() {
+        assert_eq!(frames(0.01, 1e12, 50), (0..=50).collect::<Vec<_>>());
     }
 }

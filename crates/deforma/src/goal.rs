@@ -85,7 +85,8 @@ pub struct GoalSim {
     pub stability_limit: f64,
     /// Swept-contact impulses of the last step (`contact.mode = "swept"`).
     pub impulses: usize,
-    /// The horizon of the explicit-Euler growth budget, s (`sim.duration`).
+    /// The horizon of the explicit-Euler growth budget, s (`sim.duration`; a caller that runs
+    /// for another length sets it, see [`GoalSim::set_horizon`]).
     pub horizon: f64,
     scratch: Scratch,
     implicit: ImplicitEuler,
@@ -426,6 +427,12 @@ impl GoalSim {
         }
     }
 
+    /// Sets the length of the run, s, that `sim.substeps = "auto"` plans explicit Euler's
+    /// energy-growth budget for (the default is `sim.duration`).
+    pub fn set_horizon(&mut self, seconds: f64) {
+        self.horizon = seconds;
+    }
+
     /// Index of the ball in [`GoalSim::state`].
     pub fn ball_index(&self) -> usize {
         self.net.len()
@@ -519,6 +526,8 @@ impl GoalSim {
             }
             info.broken += broke;
         }
+        // What the step reports: the most contact springs of any of its sub-steps.
+        self.contacts = info.contacts;
         self.steps += 1;
         self.time = self.steps as f64 * self.dt;
         self.tear_sum -= self.tear_ring[self.tear_pos] as usize;

@@ -494,6 +494,9 @@ fn default_name() -> String {
     "scene".to_string()
 }
 
+/// The most steps one run may take (a guard against a typo such as `sim.dt = 1e-30`).
+pub const MAX_STEPS: u64 = 1_000_000_000;
+
 /// What a scene simulates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SceneKind {
@@ -656,7 +659,8 @@ impl Scene {
         self.contact.clone().unwrap_or_default()
     }
 
-    /// Number of steps of `sim.duration` at `sim.dt`, rounded to nearest.
+    /// Number of steps of `sim.duration` at `sim.dt`, rounded to nearest (at most
+    /// [`MAX_STEPS`] for a validated scene).
     pub fn steps(&self) -> u64 {
         (self.sim.duration / self.sim.dt).round() as u64
     }
@@ -670,6 +674,17 @@ impl Scene {
                 "sim.duration",
                 s.duration,
                 "must be a finite number >= 0",
+            ));
+        }
+        let steps = (s.duration / s.dt).round();
+        if steps > MAX_STEPS as f64 {
+            return Err(SceneError::invalid(
+                "sim.duration",
+                num(s.duration),
+                &format!(
+                    "at sim.dt = {} that is {steps:.3e} steps; a run has at most {MAX_STEPS} steps",
+                    num(s.dt)
+                ),
             ));
         }
         positive("sim.cg_tolerance", s.cg_tolerance)?;
@@ -780,11 +795,25 @@ impl Scene {
     }
 }
 
+/// A number as a person would write it: `-1`, `0.001`, `1e-300` (never 300 digits).
+pub fn num(v: f64) -> String {
+    let plain = format!("{v}");
+    if plain.len() <= 12 {
+        plain
+    } else {
+        format!("{v:e}")
+    }
+}
+
 fn positive(key: &str, v: f64) -> Result<(), SceneError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(SceneError::invalid(key, v, "must be a finite number > 0"))
+        Err(SceneError::invalid(
+            key,
+            num(v),
+            "must be a finite number > 0",
+        ))
     }
 }
 
@@ -792,7 +821,11 @@ fn non_negative(key: &str, v: f64) -> Result<(), SceneError> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
-        Err(SceneError::invalid(key, v, "must be a finite number >= 0"))
+        Err(SceneError::invalid(
+            key,
+            num(v),
+            "must be a finite number >= 0",
+        ))
     }
 }
 
@@ -850,9 +883,15 @@ fn set_in_table(
         t.insert(parts[0].to_string(), value);
         return Ok(());
     }
-    let entry = t
-        .entry(parts[0].to_string())
-        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+    // A part followed by a number is a list (`sea.waves.0.amplitude`).
+    let is_list = parts[1].parse::<usize>().is_ok();
+    let entry = t.entry(parts[0].to_string()).or_insert_with(|| {
+        if is_list {
+            toml::Value::Array(Vec::new())
+        } else {
+            toml::Value::Table(toml::Table::new())
+        }
+    });
     set_in_value(entry, &parts[1..], value, key, depth + 1)
 }
 

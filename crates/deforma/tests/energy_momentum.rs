@@ -27,14 +27,15 @@ fn symplectic_euler_bounds_energy_of_a_plucked_net() {
         sim.step().unwrap();
         worst = worst.max((sim.total_energy() - e0).abs() / e0);
     }
-    // Symplectic Euler conserves a modified energy that differs from the true one by a term
-    // of relative size about ω_max h / 2. ω_max ≤ √(λ_max(K)/m) with λ_max(K) bounded by twice
-    // the largest per-node sum of stiffness, 2 · 8 k for the 8 springs of structural-shear.
-    let w_max = (2.0 * 8.0 * 100.0 / 0.1f64).sqrt();
-    let bound = w_max * dt;
+    // Symplectic Euler conserves a modified energy H − (h/2) v·∇U (for a harmonic mode,
+    // ½v² + ½ω²x² − ½hω² x v): the true energy oscillates about it with relative amplitude at
+    // most ω_max h / 2. ω_max² ≤ (k/m) λ_max of the net's stencil Laplacian, a bound the
+    // library computes exactly for the layout (`laplacian_bound`: 12 for structural-shear).
+    let w_max = (100.0 / 0.1 * deforma::goal::laplacian_bound(&sim.net)).sqrt();
+    let bound = w_max * dt / 2.0;
     assert!(
         worst < bound,
-        "energy drift {worst:.2e} exceeds ω_max·dt = {bound:.2e}"
+        "energy drift {worst:.2e} exceeds ω_max·dt/2 = {bound:.2e}"
     );
     // And it really moved (the test is not vacuous).
     assert!(sim.net_kinetic_energy() > 1e-3 * e0);

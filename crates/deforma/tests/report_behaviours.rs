@@ -90,6 +90,8 @@ fn stiffer_springs_stretch_less_and_heavier_nodes_move_less() {
     let d = |kv: &str| run_seed(&["net.break_force=inf", kv]).net.max_deflection;
     assert!(d("net.stiffness=400") < d("net.stiffness=100"));
     assert!(d("net.stiffness=100") < d("net.stiffness=25"));
+    assert!(d("net.node_mass=0.3") < d("net.node_mass=0.1"));
+    assert!(d("net.node_mass=0.1") < d("net.node_mass=0.03"));
 }
 
 #[test]

@@ -69,10 +69,18 @@ fn counts_match_formulas_on_several_grids() {
 
 #[test]
 fn report_table_figures_on_232_by_15() {
-    // The report's cost table at 3480 particles: structural 6713, bend 6466.
-    assert_eq!(spring_count(Layout::Structural, 232, 15), 6713);
-    assert_eq!(spring_count(Layout::Bend, 232, 15), 6466);
-    assert_eq!(spring_count(Layout::StructuralBend, 232, 15), 6713 + 6466);
+    // The report's cost table at 3480 particles: structural 6713, bend 6466, both 13179.
+    let built = |layout| {
+        Net::new(&NetConfig {
+            nodes: [232, 15],
+            layout,
+            ..NetConfig::default()
+        })
+        .live_springs()
+    };
+    assert_eq!(built(Layout::Structural), 6713);
+    assert_eq!(built(Layout::Bend), 6466);
+    assert_eq!(built(Layout::StructuralBend), 13179);
 }
 
 #[test]

@@ -56,6 +56,7 @@ fn directional_is_its_formula() {
 #[test]
 fn radial_is_its_formula_with_the_epicentre_not_normalised() {
     let mut r = Points(2);
+    let mut slip_differs = 0;
     for _ in 0..500 {
         let (a, l, c) = (
             r.next(0.0, 100.0),
@@ -74,16 +75,20 @@ fn radial_is_its_formula_with_the_epicentre_not_normalised() {
         let want = [0.0, a * theta.sin(), 0.0];
         let got = Wave::radial(a, l, c, e).displacement(x, z, t);
         assert!(close(got, want, TOL), "{got:?} vs {want:?}");
-        // The report's slip (normalising E) would give another surface.
+        // The report's slip (normalising E) gives another surface: count where it differs.
         let en = (e[0] * e[0] + e[1] * e[1]).sqrt();
         let slip = [e[0] / en, e[1] / en];
         let slipped = Wave::radial(a, l, c, slip).displacement(x, z, t);
-        if a > 1.0 && en > 10.0 {
-            // Not a proof for every point, but over 500 random ones a coincidence within
-            // 1e-9 is impossible in practice.
-            assert!(!close(slipped, want, 1e-9) || (slipped[1] - want[1]).abs() < 1e-9);
+        if (slipped[1] - want[1]).abs() > 1e-6 {
+            slip_differs += 1;
         }
     }
+    // Amplitudes near 0 or points where both phases happen to agree aside, the normalised
+    // epicentre is a different wave: most points must tell them apart.
+    assert!(
+        slip_differs > 400,
+        "the normalised epicentre differs at only {slip_differs} of 500 points"
+    );
 }
 
 #[test]

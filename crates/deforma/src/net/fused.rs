@@ -62,6 +62,7 @@ pub struct FusedScratch {
     band_rows: usize,
     fixed: bool,
     bands: Vec<Band>,
+    ups: Vec<Up>,
 }
 
 /// What a fused step found.
@@ -163,7 +164,10 @@ impl Net {
         let (nx, ny) = (self.nx, self.ny);
         scratch.fit(nx, ny);
         let band_rows = scratch.band_rows;
-        let ups = self.up_families();
+        if scratch.ups.len() != self.families.len() {
+            scratch.ups = self.up_families();
+        }
+        let ups = std::mem::take(&mut scratch.ups);
         let chunk = band_rows * nx;
         let n = nx * ny;
         let [xo0, xo1, xo2] = x_out;
@@ -208,6 +212,7 @@ impl Net {
                 .map(|((b, band), o)| (b, (band, o)))
                 .for_each(work);
         }
+        scratch.ups = ups;
         let mut rep = FusedReport {
             finite: true,
             ..FusedReport::default()

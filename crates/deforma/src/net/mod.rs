@@ -425,10 +425,4 @@ impl Net {
         }
         n
     }
-
-    /// Tearing in one call: marks at positions `x`, then removes. Returns how many broke.
-    pub fn tear(&mut self, x: &Vec3s) -> usize {
-        let marks = self.over_limit(x);
-        self.cut_marked(&marks)
-    }
 }
