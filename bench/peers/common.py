@@ -1,0 +1,158 @@
+"""Shared parts of the peer benchmarks: the problem, the flags, the timing and the JSON line.
+
+The problem (identical for deforma and every peer, see README.md): an N x N grid, particle
+(i, j) = index j * N + i at rest position ((i - (N-1)/2), (j - (N-1)/2), 0) (spacing [1, 1]),
+springs to the 12 neighbours of offsets +-(1,0), +-(0,1), +-(1,1), +-(1,-1), +-(2,0), +-(0,2)
+(structural + shear + bend), stiffness K, relative damping KD (force on a:
+K (l - L) u + KD (v_b - v_a), u the unit vector a -> b), node mass MASS, symplectic Euler
+(v += a dt, then x += v dt) at DT, gravity G, the top row (j = N - 1) pinned, no tearing.
+"""
+
+import argparse
+import json
+import math
+import os
+import statistics
+import sys
+import time
+
+import numpy as np
+
+K = 100.0
+KD = 0.05
+MASS = 0.1
+DT = 1e-3
+G = (0.0, -9.81, 0.0)
+SPACING = 1.0
+# (di, dj, rest length): the six families; every spring joins (i, j) to (i + di, j + dj).
+FAMILIES = [
+    (1, 0, 1.0),
+    (0, 1, 1.0),
+    (1, 1, math.sqrt(2.0)),
+    (1, -1, math.sqrt(2.0)),
+    (2, 0, 2.0),
+    (0, 2, 2.0),
+]
+# The 12 neighbours a particle gathers from: each family forward and backward.
+NEIGHBOURS = [(di, dj, L) for (di, dj, L) in FAMILIES] + [(-di, -dj, L) for (di, dj, L) in FAMILIES]
+
+
+def spring_count(n):
+    """SPEC.md's closed form for structural-shear-bend on an n x n grid."""
+    return 2 * (n - 1) * n + 2 * (n - 1) * (n - 1) + 2 * (n - 2) * n
+
+
+def rest_grid(n, dtype=np.float64):
+    """Rest positions as three arrays of shape (n, n) indexed [j, i]."""
+    c = np.arange(n, dtype=np.float64) - (n - 1) * 0.5
+    x = np.broadcast_to(c[None, :], (n, n)).astype(dtype)
+    y = np.broadcast_to(c[:, None], (n, n)).astype(dtype)
+    z = np.zeros((n, n), dtype=dtype)
+    return x, y, z
+
+
+def default_steps(springs, rate_guess, seconds=2.0, lo=5, hi=20000):
+    """Timed steps per repeat so that one repeat takes about `seconds` at `rate_guess`."""
+    return int(min(hi, max(lo, round(rate_guess * seconds / springs))))
+
+
+def parser(peer, doc):
+    p = argparse.ArgumentParser(prog=f"{peer}_net.py", description=doc)
+    p.add_argument("--n", type=int, default=100, help="particles per side (>= 3; default 100)")
+    p.add_argument("--steps", type=int, default=None, help="timed steps per repeat (default: about 2 s)")
+    p.add_argument("--warmup", type=int, default=100,
+                   help="untimed steps first, after which the check figures are taken (default 100)")
+    p.add_argument("--repeats", type=int, default=3, help="timed repeats; the median is reported (default 3)")
+    return p
+
+
+def check_args(p, args):
+    if args.n < 3:
+        p.error(f"--n = {args.n}: must be >= 3")
+    if args.steps is not None and args.steps < 1:
+        p.error(f"--steps = {args.steps}: must be >= 1")
+    if args.warmup < 0:
+        p.error(f"--warmup = {args.warmup}: must be >= 0")
+    if args.repeats < 1:
+        p.error(f"--repeats = {args.repeats}: must be >= 1")
+
+
+def skip(peer, reason):
+    """Prints the skip notice (stderr) and a JSON line saying why, and exits 0."""
+    print(f"{peer}: SKIPPED: {reason}", file=sys.stderr)
+    print(json.dumps({"peer": peer, "skipped": reason}))
+    sys.exit(0)
+
+
+def figures(x, y, z, n):
+    """Check figures from positions (flat arrays, index j * n + i)."""
+    y = np.asarray(y, dtype=np.float64).reshape(n, n)
+    return {
+        "lowest_y": float(y.min()),
+        "mean_y": float(y.mean()),
+        "row_below_top_y": float(y[n - 2].mean()),
+    }
+
+
+def run(peer, args, sim, rate_guess, springs=None, extra=None):
+    """Warms up, times, checks and prints the JSON line.
+
+    `sim` has: step(k) (k steps, may return before the work is done), sync(), positions() ->
+    (x, y, z) flat float64 arrays indexed j * n + i, and attributes threads, version,
+    precision, model.
+    """
+    n = args.n
+    springs = spring_count(n) if springs is None else springs
+    steps = args.steps if args.steps is not None else default_steps(springs, rate_guess)
+    x0, y0, z0 = (np.array(a, dtype=np.float64) for a in sim.positions())
+    top = slice((n - 1) * n, n * n)
+    t_build = time.perf_counter()
+    sim.step(args.warmup)
+    sim.sync()
+    warm_s = time.perf_counter() - t_build
+    check = figures(*sim.positions(), n)
+    times = []
+    for _ in range(args.repeats):
+        t0 = time.perf_counter()
+        sim.step(steps)
+        sim.sync()
+        times.append(time.perf_counter() - t0)
+    seconds = statistics.median(times)
+    x, y, z = (np.asarray(a, dtype=np.float64) for a in sim.positions())
+    moved = float(np.sqrt((x[top] - x0[top]) ** 2 + (y[top] - y0[top]) ** 2 + (z[top] - z0[top]) ** 2).max())
+    lowest = float(y.min())
+    finite = bool(np.isfinite(x).all() and np.isfinite(y).all() and np.isfinite(z).all())
+    ok = finite and moved == 0.0 and lowest < float(y0.min())
+    out = {
+        "peer": peer,
+        "n": n,
+        "springs": springs,
+        "steps": steps,
+        "seconds": round(seconds, 6),
+        "spring_updates_per_s": springs * steps / seconds,
+        "threads": sim.threads,
+        "version": sim.version,
+        "precision": sim.precision,
+        "repeats": [round(t, 6) for t in times],
+        "warmup": args.warmup,
+        "warmup_seconds": round(warm_s, 3),
+        "check": check,
+        "final_lowest_y": lowest,
+        "pinned_moved": moved,
+        "physics_ok": ok,
+        "model": sim.model,
+    }
+    if extra:
+        out.update(extra)
+    print(json.dumps(out))
+    if not ok:
+        print(f"{peer}: PHYSICS CHECK FAILED: finite={finite} pinned_moved={moved} lowest_y={lowest}",
+              file=sys.stderr)
+        sys.exit(1)
+
+
+def cpu_count():
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:
+        return os.cpu_count() or 1

@@ -1,0 +1,160 @@
+#!/usr/bin/env python3
+"""Runs deforma and every peer on the same net, back to back, and prints the ratios.
+
+    bench/peers/run_all.sh [--sizes 100,316,1000] [--steps S] [--warmup W] [--repeats R]
+                           [--peers numpy,taichi,...] [--json-out FILE]
+
+deforma is built first (cargo build --release -p deforma --example peer_net) and run as
+crates/deforma/examples/peer_net.rs; --deforma-cmd replaces it with any command that prints
+the same JSON line ({n}, {steps}, {warmup}, {repeats} are filled in; {steps} is left out when
+--steps is not given). The peers run under --python (default /work/venv-peers/bin/python).
+Each run prints one JSON line; this script takes the last line that starts with '{'.
+"""
+
+import argparse
+import json
+import os
+import shlex
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+
+# name -> (script, extra flags, largest N it runs at by default)
+PEERS = {
+    "numpy": ("numpy_net.py", [], None),
+    "taichi": ("taichi_net.py", [], None),
+    "taichi-f32": ("taichi_net.py", ["--f32"], None),
+    "warp": ("warp_net.py", [], None),
+    "warp-f32": ("warp_net.py", ["--f32"], None),
+    "newton": ("newton_net.py", [], None),
+    "mujoco": ("mujoco_net.py", [], 100),
+    "mujoco-flex": ("mujoco_net.py", ["--model", "flex"], 100),
+}
+
+
+def load():
+    try:
+        return " ".join(f"{x:.2f}" for x in os.getloadavg())
+    except OSError:
+        return "?"
+
+
+def last_json(text):
+    for line in reversed(text.splitlines()):
+        line = line.strip()
+        if line.startswith("{"):
+            try:
+                return json.loads(line)
+            except json.JSONDecodeError:
+                continue
+    return None
+
+
+def run_one(name, cmd, timeout):
+    t0 = time.time()
+    try:
+        p = subprocess.run(cmd, cwd=HERE, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return {"peer": name, "skipped": f"timed out after {timeout} s"}
+    r = last_json(p.stdout)
+    if r is None:
+        tail = (p.stderr or p.stdout).strip().splitlines()[-3:]
+        return {"peer": name, "skipped": f"exit {p.returncode}, no JSON line: {' | '.join(tail)}"}
+    if p.returncode != 0 and "skipped" not in r:
+        r["failed"] = f"exit {p.returncode}: {p.stderr.strip().splitlines()[-1:]}"
+    r["wall_s"] = round(time.time() - t0, 1)
+    return r
+
+
+def fmt(x):
+    return f"{x:.3g}" if isinstance(x, float) else str(x)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--sizes", default="100,316,1000", help="comma-separated N (default 100,316,1000)")
+    ap.add_argument("--steps", type=int, default=None, help="timed steps per repeat for all (default: each ~2 s)")
+    ap.add_argument("--warmup", type=int, default=100, help="untimed steps first, then the check (default 100)")
+    ap.add_argument("--repeats", type=int, default=3, help="timed repeats, median reported (default 3)")
+    ap.add_argument("--peers", default=",".join(PEERS), help=f"comma-separated, from {','.join(PEERS)}")
+    ap.add_argument("--all-sizes", action="store_true", help="run MuJoCo at every N too (slow to build)")
+    ap.add_argument("--python", default="/work/venv-peers/bin/python", help="the peers' interpreter")
+    ap.add_argument("--deforma-cmd", default=None, help="command printing deforma's JSON line (see above)")
+    ap.add_argument("--no-build", action="store_true", help="do not run cargo build first")
+    ap.add_argument("--timeout", type=int, default=1200, help="seconds per run (default 1200)")
+    ap.add_argument("--json-out", default=None, help="also write every JSON line to this file")
+    a = ap.parse_args()
+    sizes = [int(s) for s in a.sizes.split(",") if s.strip()]
+    peers = [p.strip() for p in a.peers.split(",") if p.strip()]
+    for p in peers:
+        if p not in PEERS:
+            ap.error(f"--peers: unknown peer {p!r}; known: {', '.join(PEERS)}")
+    if not os.path.exists(a.python):
+        ap.error(f"--python {a.python} does not exist; create the venv: python3 -m venv /work/venv-peers && "
+                 "/work/venv-peers/bin/pip install numpy taichi warp-lang mujoco newton")
+    target = os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
+    if a.deforma_cmd is None:
+        exe = os.path.join(target, "release", "examples", "peer_net")
+        if not a.no_build:
+            print("building: cargo build --release -p deforma --example peer_net", file=sys.stderr)
+            subprocess.run(["cargo", "build", "--release", "-p", "deforma", "--example", "peer_net"],
+                           cwd=ROOT, check=True)
+        template = shlex.quote(exe) + " --n {n} --warmup {warmup} --repeats {repeats}" + \
+            (" --steps {steps}" if a.steps else "")
+    else:
+        template = a.deforma_cmd
+
+    common = lambda n: ["--n", str(n), "--warmup", str(a.warmup), "--repeats", str(a.repeats)] + \
+        (["--steps", str(a.steps)] if a.steps else [])
+    results = []
+    out = open(a.json_out, "w") if a.json_out else None
+    for n in sizes:
+        print(f"== N = {n}  (load average {load()})", file=sys.stderr)
+        cmd = template.format(n=n, steps=a.steps, warmup=a.warmup, repeats=a.repeats)
+        row = [run_one("deforma", ["bash", "-c", cmd], a.timeout)]
+        for name in peers:
+            script, extra, max_n = PEERS[name]
+            if max_n is not None and n > max_n and not a.all_sizes:
+                row.append({"peer": name, "skipped": f"only run at N <= {max_n} (--all-sizes to force)"})
+                continue
+            row.append(run_one(name, [a.python, script] + extra + common(n), a.timeout))
+        for r in row:
+            r.setdefault("n", n)
+            r["load_after"] = load()
+            print(json.dumps(r), file=sys.stderr)
+            if out:
+                out.write(json.dumps(r) + "\n")
+                out.flush()
+        results.append((n, row))
+    if out:
+        out.close()
+
+    print()
+    print("| N | peer | prec | threads | steps | seconds | spring updates/s | deforma / peer | check Δ vs deforma | version |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for n, row in results:
+        d = row[0]
+        d_rate = d.get("spring_updates_per_s")
+        for r in row:
+            if "skipped" in r:
+                print(f"| {n} | {r['peer']} | | | | | skipped: {r['skipped']} | | | |")
+                continue
+            rate = r["spring_updates_per_s"]
+            ratio = f"{d_rate / rate:.2f}" if d_rate else "?"
+            dev = "?"
+            if "check" in d and "check" in r:
+                dev = f"{max(abs(r['check'][k] - d['check'][k]) for k in d['check']):.1e}"
+            flag = "" if r.get("physics_ok") else " PHYSICS FAILED"
+            print(f"| {n} | {r['peer']} | {r.get('precision', '')} | {r.get('threads', '')} | {r['steps']} | "
+                  f"{r['seconds']:.3f} | {rate:.3e}{flag} | {ratio} | {dev} | {r.get('version', '')} |")
+    print()
+    print("check Δ: largest difference of the lowest y, mean y and mean y of the row below the pinned one")
+    print(f"after the {a.warmup} warm-up steps, against deforma (same model in f64: ~1e-12; axial damping or")
+    print("f32: ~1e-5; MuJoCo's flex membrane is another model). Load average at the end:", load())
+
+
+if __name__ == "__main__":
+    sys.exit(main())
