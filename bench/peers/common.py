@@ -18,6 +18,8 @@ import time
 
 import numpy as np
 
+T_START = time.perf_counter()  # setup_seconds counts from here (the peer's import included)
+
 K = 100.0
 KD = 0.05
 MASS = 0.1
@@ -107,6 +109,7 @@ def run(peer, args, sim, rate_guess, springs=None, extra=None):
     x0, y0, z0 = (np.array(a, dtype=np.float64) for a in sim.positions())
     top = slice((n - 1) * n, n * n)
     t_build = time.perf_counter()
+    setup_s = t_build - T_START
     sim.step(args.warmup)
     sim.sync()
     warm_s = time.perf_counter() - t_build
@@ -135,6 +138,7 @@ def run(peer, args, sim, rate_guess, springs=None, extra=None):
         "precision": sim.precision,
         "repeats": [round(t, 6) for t in times],
         "warmup": args.warmup,
+        "setup_seconds": round(setup_s, 3),
         "warmup_seconds": round(warm_s, 3),
         "check": check,
         "final_lowest_y": lowest,

@@ -25,6 +25,13 @@ import sys
 from common import DT, FAMILIES, G, K, KD, MASS, check_args, parser, rest_grid, run, skip
 
 
+def memory_mb(n, springs):
+    # MuJoCo's arena (mjData's dynamic memory) is sized by <size memory>; the default is too
+    # small for tens of thousands of tendons. What is below was found to be enough.
+    # 64 MB plus 16 kB per spring and 24 kB per particle (about 1.2 GB at N = 100).
+    return 64 + (4 * springs + 6 * n * n) // 256
+
+
 def springs_xml(n):
     rx, ry, rz = rest_grid(n)
     bodies, world_sites, tendons = [], [], []
@@ -55,6 +62,7 @@ def springs_xml(n):
         '<mujoco model="peer-net">'
         f'<option timestep="{DT}" integrator="Euler" gravity="{G[0]} {G[1]} {G[2]}">'
         '<flag contact="disable" constraint="disable"/></option>'
+        f'<size memory="{memory_mb(n, count)}M"/>'
         '<worldbody>' + "".join(world_sites) + "".join(bodies) + '</worldbody>'
         '<tendon>' + "".join(tendons) + '</tendon></mujoco>')
     return xml, count

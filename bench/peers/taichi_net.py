@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Peer: Taichi, CPU backend, all cores, a gather kernel.
 
-Kernel 1 (parallel over particles): each particle sums the forces of its 12 neighbours
-(bounds-checked offsets, no index lists) and writes its new velocity v + a dt to a second
-buffer; kernel 2: v = v_new, x += v dt. Two launches per step, no atomics.
+One kernel per step, parallel over particles: each particle sums the forces of its 12
+neighbours (bounds-checked offsets, no index lists) from state copy A and writes its new
+velocity and position to copy B (the copies swap every step): one pass, no atomics.
 float64 by default (as deforma); --f32 for single precision.
 Install: python3 -m venv /work/venv-peers && /work/venv-peers/bin/pip install numpy taichi
 """
@@ -35,22 +35,23 @@ def main():
         skip(peer, f"taichi CPU backend does not start: {e!r}")
 
     n = args.n
-    x = ti.Vector.field(3, dtype=real, shape=(n, n))  # [j, i]
-    v = ti.Vector.field(3, dtype=real, shape=(n, n))
-    vn = ti.Vector.field(3, dtype=real, shape=(n, n))
+    # Two copies of the state, ping-ponged: a step reads (x, v) of one and writes the other's.
+    xs = [ti.Vector.field(3, dtype=real, shape=(n, n)) for _ in range(2)]  # [j, i]
+    vs = [ti.Vector.field(3, dtype=real, shape=(n, n)) for _ in range(2)]
     npdt = np.float32 if args.f32 else np.float64
     rx, ry, rz = rest_grid(n, npdt)
-    x.from_numpy(np.stack([rx, ry, rz], axis=-1))
-    v.fill(0.0)
-    vn.fill(0.0)
+    for f in xs:
+        f.from_numpy(np.stack([rx, ry, rz], axis=-1))
+    for f in vs:
+        f.fill(0.0)
     nb = NEIGHBOURS
 
     @ti.kernel
-    def forces():
+    def step(x: ti.template(), v: ti.template(), xo: ti.template(), vo: ti.template()):
         for j, i in x:
+            xp = x[j, i]
+            vp = v[j, i]
             if j < n - 1:  # the top row is pinned: its velocity stays 0
-                xp = x[j, i]
-                vp = v[j, i]
                 f = ti.Vector([0.0, 0.0, 0.0], dt=real)
                 for t in ti.static(range(12)):
                     jq = j + nb[t][1]
@@ -60,26 +61,24 @@ def main():
                         l = d.norm()
                         inv_l = 1.0 / l if l > 0.0 else 0.0
                         f += (K * (l - nb[t][2]) * inv_l) * d + KD * (v[jq, iq] - vp)
-                vn[j, i] = vp + DT * (f * (1.0 / MASS) + ti.Vector([G[0], G[1], G[2]], dt=real))
-
-    @ti.kernel
-    def advance():
-        for j, i in x:
-            v[j, i] = vn[j, i]
-            x[j, i] += DT * vn[j, i]
+                vp += DT * (f * (1.0 / MASS) + ti.Vector([G[0], G[1], G[2]], dt=real))
+            vo[j, i] = vp
+            xo[j, i] = xp + DT * vp
 
     class Sim:
+        cur = 0
 
         def step(self, k):
             for _ in range(k):
-                forces()
-                advance()
+                a, b = self.cur, 1 - self.cur
+                step(xs[a], vs[a], xs[b], vs[b])
+                self.cur = b
 
         def sync(self):
             ti.sync()
 
         def positions(self):
-            a = x.to_numpy().astype(np.float64)
+            a = xs[self.cur].to_numpy().astype(np.float64)
             return a[..., 0].ravel(), a[..., 1].ravel(), a[..., 2].ravel()
 
     s = Sim()
@@ -87,7 +86,7 @@ def main():
     s.version = f"taichi {ti.__version__[0]}.{ti.__version__[1]}.{ti.__version__[2]}" \
         if isinstance(ti.__version__, tuple) else f"taichi {ti.__version__}"
     s.precision = "f32" if args.f32 else "f64"
-    s.model = "same springs, 12-neighbour gather kernel + advance kernel per step"
+    s.model = "same springs, one fused gather + integrate kernel per step, ping-pong state"
     run(peer, args, s, rate_guess=1e8)
 
 

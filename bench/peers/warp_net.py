@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Peer: NVIDIA Warp, CPU backend (device "cpu").
 
-The same gather kernel as taichi_net.py (each particle sums its 12 neighbours and writes its
-new velocity to a second buffer; a second kernel advances x), launched on device "cpu".
+The same kernel as taichi_net.py (each particle sums its 12 neighbours from state copy A and
+writes its new velocity and position to copy B; the copies swap every step), device "cpu".
 Warp runs a CPU launch on one thread, so this peer uses one core. float64 by default (as
 deforma); --f32 for single precision.
 Install: python3 -m venv /work/venv-peers && /work/venv-peers/bin/pip install numpy warp-lang
@@ -43,11 +43,12 @@ def main():
     one = scal(1.0)
 
     @wp.kernel(module="unique")
-    def forces(x: wp.array2d(dtype=vec), v: wp.array2d(dtype=vec), vn: wp.array2d(dtype=vec), n: int):
+    def step(x: wp.array2d(dtype=vec), v: wp.array2d(dtype=vec), xo: wp.array2d(dtype=vec),
+             vo: wp.array2d(dtype=vec), n: int):
         j, i = wp.tid()
+        xp = x[j, i]
+        vp = v[j, i]
         if j < n - 1:  # the top row is pinned: its velocity stays 0
-            xp = x[j, i]
-            vp = v[j, i]
             f = vec()
             for t in range(wp.static(len(nb))):
                 jq = j + wp.static(nb[t][1])
@@ -59,37 +60,36 @@ def main():
                     if l > zero:
                         inv_l = one / l
                     f += (k_ * (l - scal(wp.static(nb[t][2]))) * inv_l) * d + kd_ * (v[jq, iq] - vp)
-            vn[j, i] = vp + dt_ * (f * inv_m + g_)
-
-    @wp.kernel(module="unique")
-    def advance(x: wp.array2d(dtype=vec), v: wp.array2d(dtype=vec), vn: wp.array2d(dtype=vec)):
-        j, i = wp.tid()
-        v[j, i] = vn[j, i]
-        x[j, i] = x[j, i] + dt_ * vn[j, i]
+            vp = vp + dt_ * (f * inv_m + g_)
+        vo[j, i] = vp
+        xo[j, i] = xp + dt_ * vp
 
     rx, ry, rz = rest_grid(n, npdt)
-    x = wp.array(np.stack([rx, ry, rz], axis=-1), dtype=vec, device=device)
-    v = wp.zeros((n, n), dtype=vec, device=device)
-    vn = wp.zeros((n, n), dtype=vec, device=device)
+    x0 = np.stack([rx, ry, rz], axis=-1)
+    xs = [wp.array(x0, dtype=vec, device=device) for _ in range(2)]
+    vs = [wp.zeros((n, n), dtype=vec, device=device) for _ in range(2)]
 
     class Sim:
+        cur = 0
+
         def step(self, k):
             for _ in range(k):
-                wp.launch(forces, dim=(n, n), inputs=[x, v, vn, n], device=device)
-                wp.launch(advance, dim=(n, n), inputs=[x, v, vn], device=device)
+                a, b = self.cur, 1 - self.cur
+                wp.launch(step, dim=(n, n), inputs=[xs[a], vs[a], xs[b], vs[b], n], device=device)
+                self.cur = b
 
         def sync(self):
             wp.synchronize_device(device)
 
         def positions(self):
-            a = x.numpy().astype(np.float64)
+            a = xs[self.cur].numpy().astype(np.float64)
             return a[..., 0].ravel(), a[..., 1].ravel(), a[..., 2].ravel()
 
     s = Sim()
     s.threads = 1
     s.version = f"warp-lang {wp.__version__}"
     s.precision = "f32" if args.f32 else "f64"
-    s.model = "same springs, 12-neighbour gather kernel + advance kernel per step, device cpu"
+    s.model = "same springs, one fused gather + integrate kernel per step, ping-pong state, device cpu"
     run(peer, args, s, rate_guess=5e7)
 
 
