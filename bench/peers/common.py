@@ -114,13 +114,16 @@ def run(peer, args, sim, rate_guess, springs=None, extra=None):
     sim.sync()
     warm_s = time.perf_counter() - t_build
     check = figures(*sim.positions(), n)
-    times = []
+    times, cpus = [], []
     for _ in range(args.repeats):
+        c0 = time.process_time()
         t0 = time.perf_counter()
         sim.step(steps)
         sim.sync()
         times.append(time.perf_counter() - t0)
+        cpus.append(time.process_time() - c0)
     seconds = statistics.median(times)
+    cpu_s = statistics.median(cpus)
     x, y, z = (np.asarray(a, dtype=np.float64) for a in sim.positions())
     moved = float(np.sqrt((x[top] - x0[top]) ** 2 + (y[top] - y0[top]) ** 2 + (z[top] - z0[top]) ** 2).max())
     lowest = float(y.min())
@@ -137,6 +140,10 @@ def run(peer, args, sim, rate_guess, springs=None, extra=None):
         "version": sim.version,
         "precision": sim.precision,
         "repeats": [round(t, 6) for t in times],
+        "min_seconds": round(min(times), 6),
+        # CPU time of the whole process (every thread) over a repeat, median: on a loaded
+        # machine cpu_seconds / seconds shows how many cores the run really had.
+        "cpu_seconds": round(cpu_s, 6),
         "warmup": args.warmup,
         "setup_seconds": round(setup_s, 3),
         "warmup_seconds": round(warm_s, 3),

@@ -102,6 +102,8 @@ def main():
             print("building: cargo build --release -p deforma --example peer_net", file=sys.stderr)
             subprocess.run(["cargo", "build", "--release", "-p", "deforma", "--example", "peer_net"],
                            cwd=ROOT, check=True)
+        if not os.path.exists(exe):
+            ap.error(f"{exe} does not exist: build it (drop --no-build) or set CARGO_TARGET_DIR to where it was built")
         template = shlex.quote(exe) + " --n {n} --warmup {warmup} --repeats {repeats}" + \
             (" --steps {steps}" if a.steps else "")
     else:
@@ -133,14 +135,15 @@ def main():
         out.close()
 
     print()
-    print("| N | peer | prec | threads | steps | seconds | spring updates/s | deforma / peer | check Δ vs deforma | version |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("| N | peer | prec | threads | steps | seconds | spring updates/s | deforma / peer | cores used | "
+          "updates per CPU-s | check Δ vs deforma | version |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for n, row in results:
         d = row[0]
         d_rate = d.get("spring_updates_per_s")
         for r in row:
             if "skipped" in r:
-                print(f"| {n} | {r['peer']} | | | | | skipped: {r['skipped']} | | | |")
+                print(f"| {n} | {r['peer']} | | | | | skipped: {r['skipped']} | | | | | |")
                 continue
             rate = r["spring_updates_per_s"]
             ratio = f"{d_rate / rate:.2f}" if d_rate else "?"
@@ -148,12 +151,25 @@ def main():
             if "check" in d and "check" in r:
                 dev = f"{max(abs(r['check'][k] - d['check'][k]) for k in d['check']):.1e}"
             flag = "" if r.get("physics_ok") else " PHYSICS FAILED"
+            cpu = r.get("cpu_seconds")
+            cores = f"{cpu / r['seconds']:.2f}" if cpu else "?"
+            per_cpu = f"{r['springs'] * r['steps'] / cpu:.3e}" if cpu else "?"
             print(f"| {n} | {r['peer']} | {r.get('precision', '')} | {r.get('threads', '')} | {r['steps']} | "
-                  f"{r['seconds']:.3f} | {rate:.3e}{flag} | {ratio} | {dev} | {r.get('version', '')} |")
+                  f"{r['seconds']:.3f} | {rate:.3e}{flag} | {ratio} | {cores} | {per_cpu} | {dev} | "
+                  f"{r.get('version', '')} |")
     print()
     print("check Δ: largest difference of the lowest y, mean y and mean y of the row below the pinned one")
     print(f"after the {a.warmup} warm-up steps, against deforma (same model in f64: ~1e-12; axial damping or")
-    print("f32: ~1e-5; MuJoCo's flex membrane is another model). Load average at the end:", load())
+    print("f32: ~1e-5; MuJoCo's flex membrane is another model). cores used: the process's CPU time over")
+    print("the wall time of a repeat (below its thread count when the machine is shared). Load average at")
+    print("the end:", load())
+    bad = [f"N={n} {r['peer']}" for n, row in results for r in row
+           if ("skipped" not in r and not r.get("physics_ok")) or r.get("failed")
+           or (r["peer"] == "deforma" and "skipped" in r)]
+    if bad:
+        print("FAILED: " + ", ".join(bad), file=sys.stderr)
+        return 1
+    return 0
 
 
 if __name__ == "__main__":

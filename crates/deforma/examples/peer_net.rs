@@ -84,6 +84,18 @@ fn figures(sim: &GoalSim, start_top_y: f64) -> (f64, f64, f64, f64) {
     (lowest, mean, row_mean, moved)
 }
 
+/// CPU time of this process (every thread), s, from /proc/self/stat (utime + stime, in
+/// USER_HZ = 100 ticks on Linux); `None` elsewhere.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name, which is in parentheses and may hold spaces.
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let utime: f64 = f.get(11)?.parse().ok()?;
+    let stime: f64 = f.get(12)?.parse().ok()?;
+    Some((utime + stime) / 100.0)
+}
+
 fn main() {
     let args = parse_args();
     let n = args.n;
@@ -133,23 +145,43 @@ fn main() {
     }
     let (check_lowest, check_mean, check_row, _) = figures(&sim, top_y);
     let mut times = Vec::with_capacity(args.repeats);
+    let mut cpus = Vec::with_capacity(args.repeats);
     for _ in 0..args.repeats {
+        let c0 = cpu_seconds();
         let t0 = Instant::now();
         for _ in 0..steps {
             step(&mut sim);
         }
         times.push(t0.elapsed().as_secs_f64());
+        if let (Some(a), Some(b)) = (c0, cpu_seconds()) {
+            cpus.push(b - a);
+        }
     }
-    times.sort_by(f64::total_cmp);
-    let seconds = times[times.len() / 2];
+    let all: Vec<String> = times.iter().map(|t| format!("{t:.6}")).collect();
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        // The median (the mean of the two middle ones for an even count), as Python's.
+        let m = v.len() / 2;
+        if v.len() % 2 == 1 {
+            v[m]
+        } else {
+            0.5 * (v[m - 1] + v[m])
+        }
+    };
+    let seconds = median(&mut times);
+    let min_seconds = times[0];
+    let cpu = if cpus.len() == times.len() {
+        format!("{:.6}", median(&mut cpus))
+    } else {
+        "null".to_string()
+    };
     let (lowest, _, _, moved) = figures(&sim, top_y);
     let rest_lowest = sim.rest[1][0];
     let ok = moved == 0.0 && lowest < rest_lowest && lowest.is_finite();
-    let all: Vec<String> = times.iter().map(|t| format!("{t:.6}")).collect();
     println!(
         "{{\"peer\": \"deforma\", \"n\": {n}, \"springs\": {springs}, \"steps\": {steps}, \"seconds\": {seconds:.6}, \
          \"spring_updates_per_s\": {:.6e}, \"threads\": {}, \"version\": \"{}\", \"precision\": \"f64\", \
-         \"repeats\": [{}], \"warmup\": {}, \"check\": {{\"lowest_y\": {check_lowest:.12}, \"mean_y\": {check_mean:.12}, \
+         \"repeats\": [{}], \"min_seconds\": {min_seconds:.6}, \"cpu_seconds\": {cpu}, \"warmup\": {}, \"check\": {{\"lowest_y\": {check_lowest:.12}, \"mean_y\": {check_mean:.12}, \
          \"row_below_top_y\": {check_row:.12}}}, \"final_lowest_y\": {lowest:.9}, \"pinned_moved\": {moved:e}, \
          \"physics_ok\": {ok}, \"model\": \"deforma GoalSim::step (gather kernel, rayon)\"}}",
         springs as f64 * steps as f64 / seconds,
