@@ -38,7 +38,9 @@ fn parse_args() -> Args {
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
         let mut value = |what: &str| -> u64 {
-            let v = it.next().unwrap_or_else(|| usage(&format!("{flag} needs a value ({what})")));
+            let v = it
+                .next()
+                .unwrap_or_else(|| usage(&format!("{flag} needs a value ({what})")));
             v.parse::<u64>()
                 .unwrap_or_else(|_| usage(&format!("{flag} = {v:?}: must be an integer ({what})")))
         };
@@ -132,7 +134,9 @@ fn main() {
     let springs = spring_count(Layout::StructuralShearBend, n, n);
     assert_eq!(springs, sim.net.live_springs(), "closed-form spring count");
     // About 2 s at 1e8 spring updates per second, the order of the fastest peers here.
-    let steps = args.steps.unwrap_or_else(|| ((2.0e8 / springs as f64).round() as u64).clamp(5, 20000));
+    let steps = args
+        .steps
+        .unwrap_or_else(|| ((2.0e8 / springs as f64).round() as u64).clamp(5, 20000));
     let top_y = sim.rest[1][(n - 1) * n];
     let step = |sim: &mut GoalSim| {
         sim.step().unwrap_or_else(|e| {
