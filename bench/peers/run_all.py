@@ -24,6 +24,10 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 
 # name -> (script, extra flags, largest N it runs at by default)
 PEERS = {
+    # deforma's own CLI benchmark (`deforma bench`, crates/deforma-cli/src/bench.rs) on this
+    # problem through --set; it plucks the net (small z velocities) at the start and reports no
+    # positions, so it has no check figures. Not a peer: a second way to time deforma.
+    "deforma-bench": (None, [], None),
     "numpy": ("numpy_net.py", [], None),
     "taichi": ("taichi_net.py", [], None),
     "taichi-f32": ("taichi_net.py", ["--f32"], None),
@@ -69,6 +73,36 @@ def run_one(name, cmd, timeout):
     return r
 
 
+BENCH_SETS = [
+    "net.pinned=top", "gravity=[0.0,-9.81,0.0]", "net.spacing=[1.0,1.0]", "net.stiffness=100.0",
+    "net.damping=0.05", "net.damping_mode=relative", "net.node_mass=0.1", "net.break_force=inf",
+    "sim.dt=0.001", "sim.integrator=symplectic-euler", "sim.substeps=1", "ball.velocity=[0.0,0.0,0.0]",
+]
+
+
+def run_cli_bench(exe, n, steps, repeats, timeout):
+    """`deforma bench` on the problem, converted to a row of the table."""
+    springs = 2 * (n - 1) * n + 2 * (n - 1) * (n - 1) + 2 * (n - 2) * n
+    steps = steps or int(min(20000, max(5, round(2e8 / springs))))
+    cmd = [exe, "bench", "--layouts", "structural-shear-bend", "--particles", f"{n}x{n}",
+           "--steps", str(steps), "--samples", str(repeats), "--json"]
+    for kv in BENCH_SETS:
+        cmd += ["--set", kv]
+    r = run_one("deforma-bench", cmd, timeout)
+    if "skipped" in r:
+        return r
+    try:
+        c = r["cells"][0]
+        t = c["time_per_step_s"]
+        return {"peer": "deforma-bench", "n": n, "springs": c["springs"], "steps": c["steps_per_sample"],
+                "seconds": t * c["steps_per_sample"], "spring_updates_per_s": c["spring_updates_per_s"],
+                "min_seconds": c["min_time_per_step_s"] * c["steps_per_sample"], "threads": r["threads"],
+                "version": f"deforma bench ({r['profile']})", "precision": "f64", "physics_ok": None,
+                "model": "deforma bench --set ... (plucked start, no check)", "wall_s": r.get("wall_s")}
+    except (KeyError, IndexError, TypeError) as e:
+        return {"peer": "deforma-bench", "skipped": f"unexpected deforma bench JSON: {e!r}"}
+
+
 def fmt(x):
     return f"{x:.3g}" if isinstance(x, float) else str(x)
 
@@ -96,12 +130,16 @@ def main():
         ap.error(f"--python {a.python} does not exist; create the venv: python3 -m venv /work/venv-peers && "
                  "/work/venv-peers/bin/pip install numpy taichi warp-lang mujoco newton")
     target = os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
+    cli = os.path.join(target, "release", "deforma")
+    if a.deforma_cmd is None or "deforma-bench" in peers:
+        if not a.no_build:
+            # Two commands: a target flag (--example) would apply to every -p of one command.
+            for cmd in (["cargo", "build", "--release", "-p", "deforma-cli"],
+                        ["cargo", "build", "--release", "-p", "deforma", "--example", "peer_net"]):
+                print("building: " + " ".join(cmd), file=sys.stderr)
+                subprocess.run(cmd, cwd=ROOT, check=True)
     if a.deforma_cmd is None:
         exe = os.path.join(target, "release", "examples", "peer_net")
-        if not a.no_build:
-            print("building: cargo build --release -p deforma --example peer_net", file=sys.stderr)
-            subprocess.run(["cargo", "build", "--release", "-p", "deforma", "--example", "peer_net"],
-                           cwd=ROOT, check=True)
         if not os.path.exists(exe):
             ap.error(f"{exe} does not exist: build it (drop --no-build) or set CARGO_TARGET_DIR to where it was built")
         template = shlex.quote(exe) + " --n {n} --warmup {warmup} --repeats {repeats}" + \
@@ -119,6 +157,12 @@ def main():
         row = [run_one("deforma", ["bash", "-c", cmd], a.timeout)]
         for name in peers:
             script, extra, max_n = PEERS[name]
+            if script is None:
+                if os.path.exists(cli):
+                    row.append(run_cli_bench(cli, n, a.steps, a.repeats, a.timeout))
+                else:
+                    row.append({"peer": name, "skipped": f"{cli} not built"})
+                continue
             if max_n is not None and n > max_n and not a.all_sizes:
                 row.append({"peer": name, "skipped": f"only run at N <= {max_n} (--all-sizes to force)"})
                 continue
@@ -148,9 +192,10 @@ def main():
             rate = r["spring_updates_per_s"]
             ratio = f"{d_rate / rate:.2f}" if d_rate else "?"
             dev = "?"
-            if "check" in d and "check" in r:
+            if "check" in d and "check" in r and r["check"]:
                 dev = f"{max(abs(r['check'][k] - d['check'][k]) for k in d['check']):.1e}"
-            flag = "" if r.get("physics_ok") else " PHYSICS FAILED"
+            ok = r.get("physics_ok")
+            flag = "" if ok else (" (no check)" if ok is None else " PHYSICS FAILED")
             cpu = r.get("cpu_seconds")
             cores = f"{cpu / r['seconds']:.2f}" if cpu else "?"
             per_cpu = f"{r['springs'] * r['steps'] / cpu:.3e}" if cpu else "?"
@@ -164,7 +209,7 @@ def main():
     print("the wall time of a repeat (below its thread count when the machine is shared). Load average at")
     print("the end:", load())
     bad = [f"N={n} {r['peer']}" for n, row in results for r in row
-           if ("skipped" not in r and not r.get("physics_ok")) or r.get("failed")
+           if ("skipped" not in r and r.get("physics_ok") is False) or r.get("failed")
            or (r["peer"] == "deforma" and "skipped" in r)]
     if bad:
         print("FAILED: " + ", ".join(bad), file=sys.stderr)
