@@ -96,14 +96,72 @@ def figures(x, y, z, n):
     }
 
 
-def run(peer, args, sim, rate_guess, springs=None, extra=None):
-    """Warms up, times, checks and prints the JSON line.
+SELF_N = 8  # the self-check's net: 8 x 8, SELF_STEPS steps
+SELF_STEPS = 200
+
+
+def reference(n, steps, damping="relative"):
+    """An independent, plain implementation of the problem (an explicit list of springs,
+    forces scattered with np.add.at), float64: the figures after `steps` steps from rest.
+    damping "axial" replaces kd (v_b - v_a) by kd ((v_b - v_a) . u) u, as Newton and MuJoCo do."""
+    a_idx, b_idx, rest = [], [], []
+    for di, dj, L in FAMILIES:
+        for j in range(n):
+            for i in range(n):
+                if 0 <= i + di < n and 0 <= j + dj < n:
+                    a_idx.append(j * n + i)
+                    b_idx.append((j + dj) * n + i + di)
+                    rest.append(L)
+    a_idx, b_idx, rest = np.array(a_idx), np.array(b_idx), np.array(rest)
+    assert len(rest) == spring_count(n)
+    rx, ry, rz = rest_grid(n)
+    x = np.stack([rx.ravel(), ry.ravel(), rz.ravel()], axis=1)
+    v = np.zeros_like(x)
+    free = np.ones(n * n)
+    free[(n - 1) * n:] = 0.0
+    for _ in range(steps):
+        d = x[b_idx] - x[a_idx]
+        l = np.linalg.norm(d, axis=1)
+        u = d / l[:, None]
+        dv = v[b_idx] - v[a_idx]
+        if damping == "axial":
+            damp = KD * np.sum(dv * u, axis=1)[:, None] * u
+        else:
+            damp = KD * dv
+        f = K * (l - rest)[:, None] * u + damp
+        F = np.zeros_like(x)
+        np.add.at(F, a_idx, f)
+        np.add.at(F, b_idx, -f)
+        v += DT * (F / MASS + np.array(G)[None, :]) * free[:, None]
+        x += DT * v
+    return figures(x[:, 0], x[:, 1], x[:, 2], n)
+
+
+def self_check(build, damping, tol):
+    """Runs the peer's own code on the 8 x 8 net for SELF_STEPS steps and compares its figures
+    with reference(); returns (ok, largest difference)."""
+    sim = build(SELF_N)
+    sim.step(SELF_STEPS)
+    sim.sync()
+    got = figures(*sim.positions(), SELF_N)
+    want = reference(SELF_N, SELF_STEPS, damping)
+    dev = max(abs(got[k] - want[k]) for k in want)
+    return dev <= tol, dev
+
+
+def run(peer, args, sim, rate_guess, springs=None, extra=None, build=None, damping="relative", tol=1e-9):
+    """Self-checks, warms up, times, checks and prints the JSON line.
 
     `sim` has: step(k) (k steps, may return before the work is done), sync(), positions() ->
     (x, y, z) flat float64 arrays indexed j * n + i, and attributes threads, version,
-    precision, model.
+    precision, model. `build(n)` makes such a sim for an n x n net: with it, the peer's own
+    code is first run on a small net and compared with reference(damping) to within `tol`
+    (its figures then differ only by rounding: below 1e-12 in f64, below 1e-6 in f32, so
+    the tolerances are 1e-9 and 1e-5; on this 8 x 8 net after 200 steps, relative against
+    axial damping differ by 1.1e-4, no damping by 5.9e-4, a stiffness 1 % off by 1.0e-3).
     """
     n = args.n
+    sc_ok, sc_dev = (self_check(build, damping, tol) if build is not None else (None, None))
     springs = spring_count(n) if springs is None else springs
     steps = args.steps if args.steps is not None else default_steps(springs, rate_guess)
     x0, y0, z0 = (np.array(a, dtype=np.float64) for a in sim.positions())
@@ -128,7 +186,7 @@ def run(peer, args, sim, rate_guess, springs=None, extra=None):
     moved = float(np.sqrt((x[top] - x0[top]) ** 2 + (y[top] - y0[top]) ** 2 + (z[top] - z0[top]) ** 2).max())
     lowest = float(y.min())
     finite = bool(np.isfinite(x).all() and np.isfinite(y).all() and np.isfinite(z).all())
-    ok = finite and moved == 0.0 and lowest < float(y0.min())
+    ok = finite and moved == 0.0 and lowest < float(y0.min()) and sc_ok is not False
     out = {
         "peer": peer,
         "n": n,
@@ -150,6 +208,9 @@ def run(peer, args, sim, rate_guess, springs=None, extra=None):
         "check": check,
         "final_lowest_y": lowest,
         "pinned_moved": moved,
+        "self_check": None if sc_ok is None else {
+            "n": SELF_N, "steps": SELF_STEPS, "damping": damping, "largest_difference": sc_dev, "tolerance": tol,
+            "ok": sc_ok},
         "physics_ok": ok,
         "model": sim.model,
     }
@@ -157,7 +218,8 @@ def run(peer, args, sim, rate_guess, springs=None, extra=None):
         out.update(extra)
     print(json.dumps(out))
     if not ok:
-        print(f"{peer}: PHYSICS CHECK FAILED: finite={finite} pinned_moved={moved} lowest_y={lowest}",
+        print(f"{peer}: PHYSICS CHECK FAILED: finite={finite} pinned_moved={moved} lowest_y={lowest} "
+              f"self_check_difference={sc_dev} (tolerance {tol})",
               file=sys.stderr)
         sys.exit(1)
 

@@ -99,52 +99,61 @@ def main():
         import numpy as np
     except Exception as e:  # pragma: no cover
         skip(peer, f"mujoco does not import: {e!r}")
-    n = args.n
-    try:
+    def build(n):
+        try:
+            if args.model == "springs":
+                xml, count = springs_xml(n)
+            else:
+                xml, count = flex_xml(n), None
+            m = mujoco.MjModel.from_xml_string(xml)
+            d = mujoco.MjData(m)
+            mujoco.mj_forward(m, d)
+        except Exception as e:
+            skip(peer, f"model does not compile: {e!r}")
+        if count is None:
+            count = int(m.nflexedge)
+
         if args.model == "springs":
-            xml, count = springs_xml(n)
+            site_id = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"s{j}_{i}")
+                                for j in range(n) for i in range(n)])
+
+            def positions():
+                mujoco.mj_kinematics(m, d)
+                s = d.site_xpos[site_id]
+                return s[:, 0].copy(), s[:, 1].copy(), s[:, 2].copy()
         else:
-            xml, count = flex_xml(n), None
-        m = mujoco.MjModel.from_xml_string(xml)
-        d = mujoco.MjData(m)
-        mujoco.mj_forward(m, d)
-    except Exception as e:
-        skip(peer, f"model does not compile: {e!r}")
-    if count is None:
-        count = int(m.nflexedge)
+            def positions():
+                # flexcomp grid vertex order is x-major (i slowest); reorder to j * n + i.
+                mujoco.mj_kinematics(m, d)
+                mujoco.mj_flex(m, d)
+                v = d.flexvert_xpos.reshape(n, n, 3).transpose(1, 0, 2).reshape(n * n, 3)
+                return v[:, 0].copy(), v[:, 1].copy(), v[:, 2].copy()
 
-    if args.model == "springs":
-        site_id = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"s{j}_{i}")
-                            for j in range(n) for i in range(n)])
+        class Sim:
+            def step(self, k):
+                mujoco.mj_step(m, d, nstep=k)
 
-        def positions():
-            mujoco.mj_kinematics(m, d)
-            s = d.site_xpos[site_id]
-            return s[:, 0].copy(), s[:, 1].copy(), s[:, 2].copy()
-    else:
-        def positions():
-            # flexcomp grid vertex order is x-major (i slowest); reorder to j * n + i.
-            mujoco.mj_kinematics(m, d)
-            mujoco.mj_flex(m, d)
-            v = d.flexvert_xpos.reshape(n, n, 3).transpose(1, 0, 2).reshape(n * n, 3)
-            return v[:, 0].copy(), v[:, 1].copy(), v[:, 2].copy()
+            def sync(self):
+                pass
 
-    class Sim:
-        def step(self, k):
-            mujoco.mj_step(m, d, nstep=k)
+        sim = Sim()
+        sim.m = m
+        sim.springs = count
+        sim.positions = positions
+        sim.threads = 1
+        sim.version = f"mujoco {mujoco.__version__}"
+        sim.precision = "f64"
+        sim.model = ("tendon composite of the same springs (axial damping), slide-joint bodies, Euler"
+                     if args.model == "springs" else
+                     "flexcomp membrane (FEM triangles, structural + one diagonal), not the same springs")
+        return sim
 
-        def sync(self):
-            pass
-
-    sim = Sim()
-    sim.positions = positions
-    sim.threads = 1
-    sim.version = f"mujoco {mujoco.__version__}"
-    sim.precision = "f64"
-    sim.model = ("tendon composite of the same springs (axial damping), slide-joint bodies, Euler"
-                 if args.model == "springs" else
-                 "flexcomp membrane (FEM triangles, structural + one diagonal), not the same springs")
-    run(peer, args, sim, rate_guess=3e6, springs=count,
+    sim = build(args.n)
+    m = sim.m
+    # The springs composite is checked against the axial-damping reference; the flex membrane
+    # is another model and has no reference.
+    run(peer, args, sim, rate_guess=3e6, springs=sim.springs,
+        build=build if args.model == "springs" else None, damping="axial", tol=1e-9,
         extra={"nv": int(m.nv), "ntendon": int(m.ntendon), "nflexedge": int(m.nflexedge)})
 
 

@@ -76,7 +76,7 @@ def main():
     p = parser("numpy", __doc__)
     args = p.parse_args()
     check_args(p, args)
-    run("numpy", args, NumpyNet(args.n), rate_guess=3e7)
+    run("numpy", args, NumpyNet(args.n), rate_guess=3e7, build=NumpyNet)
 
 
 if __name__ == "__main__":

@@ -147,6 +147,26 @@ def main():
     else:
         template = a.deforma_cmd
 
+    # deforma's own self-check: the same 8 x 8, 200-step comparison with the independent
+    # reference that every peer script makes (common.reference), run through the same command.
+    sys.path.insert(0, HERE)
+    import common as C
+
+    cmd = template.format(n=C.SELF_N, steps=1, warmup=C.SELF_STEPS, repeats=1)
+    if "{steps}" not in template:
+        cmd += " --steps 1"
+    r = run_one("deforma", ["bash", "-c", cmd], a.timeout)
+    want = C.reference(C.SELF_N, C.SELF_STEPS)
+    if "check" not in r:
+        print(f"deforma self-check could not run: {r}", file=sys.stderr)
+        return 1
+    dev = sc_deforma = max(abs(r["check"][k] - want[k]) for k in want)
+    print(f"deforma self-check ({C.SELF_N} x {C.SELF_N}, {C.SELF_STEPS} steps, against the reference): "
+          f"largest difference {dev:.1e} (tolerance 1e-9)", file=sys.stderr)
+    if dev > 1e-9:
+        print("FAILED: deforma's figures differ from the reference", file=sys.stderr)
+        return 1
+
     common = lambda n: ["--n", str(n), "--warmup", str(a.warmup), "--repeats", str(a.repeats)] + \
         (["--steps", str(a.steps)] if a.steps else [])
     results = []
@@ -180,14 +200,14 @@ def main():
 
     print()
     print("| N | peer | prec | threads | steps | seconds | spring updates/s | deforma / peer | cores used | "
-          "updates per CPU-s | check Δ vs deforma | version |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "updates per CPU-s | check Δ vs deforma | self-check Δ | version |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for n, row in results:
         d = row[0]
         d_rate = d.get("spring_updates_per_s")
         for r in row:
             if "skipped" in r:
-                print(f"| {n} | {r['peer']} | | | | | skipped: {r['skipped']} | | | | | |")
+                print(f"| {n} | {r['peer']} | | | | | skipped: {r['skipped']} | | | | | | |")
                 continue
             rate = r["spring_updates_per_s"]
             ratio = f"{d_rate / rate:.2f}" if d_rate else "?"
@@ -196,11 +216,14 @@ def main():
                 dev = f"{max(abs(r['check'][k] - d['check'][k]) for k in d['check']):.1e}"
             ok = r.get("physics_ok")
             flag = "" if ok else (" (no check)" if ok is None else " PHYSICS FAILED")
+            sc = r.get("self_check")
+            sc = f"{sc['largest_difference']:.1e} ({sc['damping']})" if sc else (
+                f"{sc_deforma:.1e} (relative)" if r["peer"] == "deforma" else "")
             cpu = r.get("cpu_seconds")
             cores = f"{cpu / r['seconds']:.2f}" if cpu else "?"
             per_cpu = f"{r['springs'] * r['steps'] / cpu:.3e}" if cpu else "?"
             print(f"| {n} | {r['peer']} | {r.get('precision', '')} | {r.get('threads', '')} | {r['steps']} | "
-                  f"{r['seconds']:.3f} | {rate:.3e}{flag} | {ratio} | {cores} | {per_cpu} | {dev} | "
+                  f"{r['seconds']:.3f} | {rate:.3e}{flag} | {ratio} | {cores} | {per_cpu} | {dev} | {sc} | "
                   f"{r.get('version', '')} |")
     print()
     print("check Δ: largest difference of the lowest y, mean y and mean y of the row below the pinned one")
@@ -208,6 +231,9 @@ def main():
     print("f32: ~1e-5; MuJoCo's flex membrane is another model). cores used: the process's CPU time over")
     print("the wall time of a repeat (below its thread count when the machine is shared). Load average at")
     print("the end:", load())
+    print(f"self-check Δ: the peer's own code on an {C.SELF_N} x {C.SELF_N} net for {C.SELF_STEPS} steps against an independent")
+    print("NumPy reference with the damping named (tolerance 1e-9 in f64, 1e-5 in f32; relative vs axial damping")
+    print("differ there by 1.1e-4, a stiffness 1 % off by 1.0e-3).")
     bad = [f"N={n} {r['peer']}" for n, row in results for r in row
            if ("skipped" not in r and r.get("physics_ok") is False) or r.get("failed")
            or (r["peer"] == "deforma" and "skipped" in r)]

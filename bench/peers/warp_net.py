@@ -31,7 +31,6 @@ def main():
     scal = wp.float32 if args.f32 else wp.float64
     vec = wp.vec3f if args.f32 else wp.vec3d
     npdt = np.float32 if args.f32 else np.float64
-    n = args.n
     # Offsets and rest lengths as kernel constants (unrolled by wp.static).
     nb = [(int(di), int(dj), float(L)) for di, dj, L in NEIGHBOURS]
     k_ = scal(K)
@@ -64,33 +63,36 @@ def main():
         vo[j, i] = vp
         xo[j, i] = xp + dt_ * vp
 
-    rx, ry, rz = rest_grid(n, npdt)
-    x0 = np.stack([rx, ry, rz], axis=-1)
-    xs = [wp.array(x0, dtype=vec, device=device) for _ in range(2)]
-    vs = [wp.zeros((n, n), dtype=vec, device=device) for _ in range(2)]
+    def build(n):
+        rx, ry, rz = rest_grid(n, npdt)
+        x0 = np.stack([rx, ry, rz], axis=-1)
+        xs = [wp.array(x0, dtype=vec, device=device) for _ in range(2)]
+        vs = [wp.zeros((n, n), dtype=vec, device=device) for _ in range(2)]
 
-    class Sim:
-        cur = 0
+        class Sim:
+            cur = 0
 
-        def step(self, k):
-            for _ in range(k):
-                a, b = self.cur, 1 - self.cur
-                wp.launch(step, dim=(n, n), inputs=[xs[a], vs[a], xs[b], vs[b], n], device=device)
-                self.cur = b
+            def step(self, k):
+                for _ in range(k):
+                    a, b = self.cur, 1 - self.cur
+                    wp.launch(step, dim=(n, n), inputs=[xs[a], vs[a], xs[b], vs[b], n], device=device)
+                    self.cur = b
 
-        def sync(self):
-            wp.synchronize_device(device)
+            def sync(self):
+                wp.synchronize_device(device)
 
-        def positions(self):
-            a = xs[self.cur].numpy().astype(np.float64)
-            return a[..., 0].ravel(), a[..., 1].ravel(), a[..., 2].ravel()
+            def positions(self):
+                a = xs[self.cur].numpy().astype(np.float64)
+                return a[..., 0].ravel(), a[..., 1].ravel(), a[..., 2].ravel()
 
-    s = Sim()
-    s.threads = 1
-    s.version = f"warp-lang {wp.__version__}"
-    s.precision = "f32" if args.f32 else "f64"
-    s.model = "same springs, one fused gather + integrate kernel per step, ping-pong state, device cpu"
-    run(peer, args, s, rate_guess=5e7)
+        s = Sim()
+        s.threads = 1
+        s.version = f"warp-lang {wp.__version__}"
+        s.precision = "f32" if args.f32 else "f64"
+        s.model = "same springs, one fused gather + integrate kernel per step, ping-pong state, device cpu"
+        return s
+
+    run(peer, args, build(args.n), rate_guess=5e7, build=build, tol=1e-9 if not args.f32 else 1e-5)
 
 
 if __name__ == "__main__":

@@ -22,9 +22,12 @@ struct Args {
     repeats: usize,
 }
 
+const USAGE: &str =
+    "usage: peer_net [--n N (>= 3)] [--steps S (>= 1)] [--warmup W (>= 0)] [--repeats R (>= 1)]";
+
 fn usage(msg: &str) -> ! {
     eprintln!("peer_net: {msg}");
-    eprintln!("usage: peer_net [--n N (>= 3)] [--steps S (>= 1)] [--warmup W (>= 0)] [--repeats R (>= 1)]");
+    eprintln!("{USAGE}");
     std::process::exit(2);
 }
 
@@ -49,7 +52,10 @@ fn parse_args() -> Args {
             "--steps" => a.steps = Some(value("timed steps per repeat, >= 1")),
             "--warmup" => a.warmup = value("untimed steps first, >= 0"),
             "--repeats" => a.repeats = value("timed repeats, >= 1") as usize,
-            "-h" | "--help" => usage("help"),
+            "-h" | "--help" => {
+                println!("{USAGE}");
+                std::process::exit(0);
+            }
             other => usage(&format!("unknown flag {other:?}")),
         }
     }
