@@ -119,9 +119,14 @@ def main():
     ap.add_argument("--deforma-cmd", default=None, help="command printing deforma's JSON line (see above)")
     ap.add_argument("--no-build", action="store_true", help="do not run cargo build first")
     ap.add_argument("--timeout", type=int, default=1200, help="seconds per run (default 1200)")
+    ap.add_argument("--rounds", type=int, default=1,
+                    help="run deforma and the peers this many times in turn at each N; the table shows each "
+                         "one's median round (default 1)")
     ap.add_argument("--json-out", default=None, help="also write every JSON line to this file")
     a = ap.parse_args()
     sizes = [int(s) for s in a.sizes.split(",") if s.strip()]
+    if a.rounds < 1:
+        ap.error(f"--rounds {a.rounds}: must be >= 1")
     peers = [p.strip() for p in a.peers.split(",") if p.strip()]
     for p in peers:
         if p not in PEERS:
@@ -174,26 +179,43 @@ def main():
     for n in sizes:
         print(f"== N = {n}  (load average {load()})", file=sys.stderr)
         cmd = template.format(n=n, steps=a.steps, warmup=a.warmup, repeats=a.repeats)
-        row = [run_one("deforma", ["bash", "-c", cmd], a.timeout)]
-        for name in peers:
-            script, extra, max_n = PEERS[name]
-            if script is None:
-                if os.path.exists(cli):
-                    row.append(run_cli_bench(cli, n, a.steps, a.repeats, a.timeout))
-                else:
-                    row.append({"peer": name, "skipped": f"{cli} not built"})
+        rounds = []  # every round runs deforma and every peer once, in turn
+        for rnd in range(a.rounds):
+            row = [run_one("deforma", ["bash", "-c", cmd], a.timeout)]
+            for name in peers:
+                script, extra, max_n = PEERS[name]
+                if script is None:
+                    if os.path.exists(cli):
+                        row.append(run_cli_bench(cli, n, a.steps, a.repeats, a.timeout))
+                    else:
+                        row.append({"peer": name, "skipped": f"{cli} not built"})
+                    continue
+                if max_n is not None and n > max_n and not a.all_sizes:
+                    row.append({"peer": name, "skipped": f"only run at N <= {max_n} (--all-sizes to force)"})
+                    continue
+                row.append(run_one(name, [a.python, script] + extra + common(n), a.timeout))
+            for r in row:
+                r.setdefault("n", n)
+                r["round"] = rnd
+                r["load_after"] = load()
+                print(json.dumps(r), file=sys.stderr)
+                if out:
+                    out.write(json.dumps(r) + "\n")
+                    out.flush()
+            rounds.append(row)
+        # Each peer's row in the table: its median round by rate (a failed or skipped round wins,
+        # so that it is seen).
+        row = []
+        for k in range(len(rounds[0])):
+            runs = [rd[k] for rd in rounds]
+            bad = [r for r in runs if "skipped" in r or r.get("failed") or r.get("physics_ok") is False]
+            if bad:
+                row.append(bad[0])
                 continue
-            if max_n is not None and n > max_n and not a.all_sizes:
-                row.append({"peer": name, "skipped": f"only run at N <= {max_n} (--all-sizes to force)"})
-                continue
-            row.append(run_one(name, [a.python, script] + extra + common(n), a.timeout))
-        for r in row:
-            r.setdefault("n", n)
-            r["load_after"] = load()
-            print(json.dumps(r), file=sys.stderr)
-            if out:
-                out.write(json.dumps(r) + "\n")
-                out.flush()
+            runs.sort(key=lambda r: r["spring_updates_per_s"])
+            pick = dict(runs[len(runs) // 2])
+            pick["rounds_rates"] = [r["spring_updates_per_s"] for r in runs]
+            row.append(pick)
         results.append((n, row))
     if out:
         out.close()
@@ -231,6 +253,9 @@ def main():
     print("f32: ~1e-5; MuJoCo's flex membrane is another model). cores used: the process's CPU time over")
     print("the wall time of a repeat (below its thread count when the machine is shared). Load average at")
     print("the end:", load())
+    if a.rounds > 1:
+        print(f"rounds: {a.rounds}; each row is that peer's median round by spring updates/s (every round's rate")
+        print("is in the JSON lines and, as rounds_rates, in the picked row).")
     print(f"self-check Δ: the peer's own code on an {C.SELF_N} x {C.SELF_N} net for {C.SELF_STEPS} steps against an independent")
     print("NumPy reference with the damping named (tolerance 1e-9 in f64, 1e-5 in f32; relative vs axial damping")
     print("differ there by 1.1e-4, a stiffness 1 % off by 1.0e-3).")
