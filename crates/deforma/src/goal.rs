@@ -124,6 +124,8 @@ pub struct GoalSim {
     pending_tear: Vec<(usize, usize)>,
     /// Whether the last step is known to be finite (the fused step checks as it goes).
     known_finite: bool,
+    /// The divergence watch's sums of the state after the last fused sweep (saves a pass).
+    fused_sums: Option<MonitorPart>,
 }
 
 /// An upper bound of the largest eigenvalue of the graph Laplacian of `net`'s springs (every
@@ -322,6 +324,7 @@ impl GoalSim {
             next: State::zeros(n + 1),
             pending_tear: Vec::new(),
             known_finite: false,
+            fused_sums: None,
             net,
             ball,
         }
@@ -340,6 +343,8 @@ impl GoalSim {
     /// in the middle of a run. The energy bound of [`GoalSim::step`] counts from the kinetic
     /// and elastic energy of the state at the last rebase and the work gravity did since.
     pub fn rebase(&mut self) {
+        // The state may have been edited since the last sweep: measure it afresh.
+        self.fused_sums = None;
         self.update_degrees();
         let n = self.net.len();
         for a in 0..3 {
@@ -510,6 +515,7 @@ impl GoalSim {
             }
             self.integrate(h);
             if swept {
+                self.fused_sums = None;
                 self.impulses += self.contact.sweep(
                     self.ball.radius,
                     &self.x_prev,
@@ -543,6 +549,7 @@ impl GoalSim {
     /// the start of the sub-step (the positions the forces came from) are marked for stage 3.
     fn integrate(&mut self, h: f64) {
         self.known_finite = false;
+        self.fused_sums = None;
         if self.integrator == Integrator::ImplicitEuler {
             self.pending_tear = self.net.over_limit(&self.state.x);
             let sys = ImplicitSystem {
@@ -609,6 +616,10 @@ impl GoalSim {
         }
         std::mem::swap(&mut self.state, &mut self.next);
         self.contacts = rep.contacts;
+        self.fused_sums = Some(MonitorPart {
+            v2: rep.v2,
+            sx: rep.sx,
+        });
         self.pending_tear = rep.over_limit;
         self.known_finite = rep.finite
             && self
@@ -631,6 +642,9 @@ impl GoalSim {
 
     /// One pass over the state (see [`Monitor`]), in fixed chunks summed in order.
     fn scan(&mut self) -> Monitor {
+        if let Some(p) = self.fused_sums.take() {
+            return self.monitor_from(p.v2, p.sx);
+        }
         let n = self.net.len();
         let (x, v) = (&self.state.x, &self.state.v);
         let chunk = |c: usize, out: &mut MonitorPart| {
@@ -657,7 +671,6 @@ impl GoalSim {
         } else {
             parts.iter_mut().enumerate().for_each(|(c, o)| chunk(c, o));
         }
-        let mut total = Monitor::default();
         let (mut v2, mut sx) = (0.0, [0.0; 3]);
         for p in parts.iter() {
             v2 += p.v2;
@@ -665,6 +678,13 @@ impl GoalSim {
                 sx[a] += p.sx[a];
             }
         }
+        self.monitor_from(v2, sx)
+    }
+
+    /// The monitor from the net's Σ|v|² and Σx (a pass of [`GoalSim::scan`], or the fused
+    /// sweep's own sums) and the ball.
+    fn monitor_from(&self, v2: f64, sx: [f64; 3]) -> Monitor {
+        let mut total = Monitor::default();
         let (c, vb) = (self.ball_position(), self.ball_velocity());
         let (m, big_m, g) = (self.net.node_mass, self.ball.mass, self.gravity);
         total.kinetic =

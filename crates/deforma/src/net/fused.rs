@@ -53,6 +53,8 @@ struct Band {
     contacts: usize,
     over: Vec<(usize, usize)>,
     bad: bool,
+    v2: f64,
+    sx: [f64; 3],
 }
 
 /// Scratch of the fused step, kept between steps so a step allocates nothing.
@@ -76,6 +78,10 @@ pub struct FusedReport {
     pub over_limit: Vec<(usize, usize)>,
     /// Whether every new position and velocity is finite.
     pub finite: bool,
+    /// Σ |v|² of the new velocities of the net's particles (for the divergence watch).
+    pub v2: f64,
+    /// Σ x of the new positions per axis.
+    pub sx: [f64; 3],
 }
 
 impl FusedScratch {
@@ -222,6 +228,10 @@ impl Net {
                 rep.ball_force[a] += band.ball[a];
             }
             rep.contacts += band.contacts;
+            rep.v2 += band.v2;
+            for a in 0..3 {
+                rep.sx[a] += band.sx[a];
+            }
             rep.over_limit.append(&mut band.over);
             if band.bad {
                 rep.finite = false;
@@ -250,6 +260,8 @@ impl Net {
         band.contacts = 0;
         band.over.clear();
         band.bad = false;
+        band.v2 = 0.0;
+        band.sx = [0.0; 3];
         for slot in band.acc.iter_mut() {
             for a in slot.iter_mut() {
                 a.fill(0.0);
@@ -469,7 +481,34 @@ impl Net {
             }
         }
         band.bad |= bad;
+        // The row's sums for the divergence watch, while the row is in cache: eight lanes in a
+        // fixed order, so they vectorise and give the same bits whatever the thread count.
+        let (xo, vo) = out.split_at(3);
+        let (vx, vy, vz) = (
+            &vo[0][o0..o0 + nx],
+            &vo[1][o0..o0 + nx],
+            &vo[2][o0..o0 + nx],
+        );
+        let mut lanes = [0.0f64; 8];
+        for (t, l) in (0..nx).zip((0..8).cycle()) {
+            lanes[l] += vx[t] * vx[t] + vy[t] * vy[t] + vz[t] * vz[t];
+        }
+        band.v2 += lane_sum(&lanes);
+        for a in 0..3 {
+            let xs = &xo[a][o0..o0 + nx];
+            let mut lanes = [0.0f64; 8];
+            for (t, l) in (0..nx).zip((0..8).cycle()) {
+                lanes[l] += xs[t];
+            }
+            band.sx[a] += lane_sum(&lanes);
+        }
     }
+}
+
+/// Sum of eight lanes in a fixed tree order.
+#[inline(always)]
+fn lane_sum(l: &[f64; 8]) -> f64 {
+    ((l[0] + l[1]) + (l[2] + l[3])) + ((l[4] + l[5]) + (l[6] + l[7]))
 }
 
 /// The inputs of one row of springs: source ends p, far ends q.
