@@ -100,7 +100,10 @@ impl FusedScratch {
         } else if nx * ny < super::PARALLEL_THRESHOLD {
             ny
         } else {
-            (65536 / nx).clamp(8, ny)
+            // Bands of about 64 Ki particles (their scratch rows stay in cache), and at least
+            // 16 of them so both cores have work; a function of the grid only, never of the
+            // thread count.
+            (65536 / nx).min(ny.div_ceil(16)).clamp(4, ny)
         };
         if self.nx == nx
             && self.band_rows == band_rows
