@@ -3,6 +3,7 @@
 
 use super::camera::{dot, normalize, sub, Camera, NEAR};
 use super::raster::{mix, scale, Canvas, Rgb, ScreenVertex};
+pub use deforma::waves::rotate;
 
 /// Direction towards the sun (unit), from above, front-left.
 pub const SUN: [f64; 3] = [-0.36, 0.80, 0.48];
@@ -34,21 +35,6 @@ pub struct Painter {
     pub canvas: Canvas,
     /// Ambient light fraction.
     pub ambient: f32,
-}
-
-/// A unit quaternion `[w, x, y, z]` applied to `v`.
-pub fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
-    let [w, x, y, z] = q;
-    // v + 2 w (u × v) + 2 u × (u × v), u = (x, y, z)
-    let u = [x, y, z];
-    let t = super::camera::cross(u, v);
-    let t = [2.0 * t[0], 2.0 * t[1], 2.0 * t[2]];
-    let c = super::camera::cross(u, t);
-    [
-        v[0] + w * t[0] + c[0],
-        v[1] + w * t[1] + c[1],
-        v[2] + w * t[2] + c[2],
-    ]
 }
 
 impl Painter {
