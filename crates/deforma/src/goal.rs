@@ -367,12 +367,7 @@ impl GoalSim {
     /// Recomputes the most and fewest live springs at a free particle.
     fn update_degrees(&mut self) {
         let mut deg = std::mem::take(&mut self.deg);
-        deg.clear();
-        deg.resize(self.net.len(), 0);
-        self.net.for_each_spring(|a, b, _| {
-            deg[a] += 1;
-            deg[b] += 1;
-        });
+        self.net.degrees_into(&mut deg);
         let free = deg
             .iter()
             .zip(&self.net.pinned)

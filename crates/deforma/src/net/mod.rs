@@ -233,15 +233,22 @@ impl Net {
 
     /// Free particles that have lost every spring.
     pub fn detached(&self) -> usize {
-        let mut deg = vec![0u32; self.len()];
-        self.for_each_spring(|a, b, _| {
-            deg[a] += 1;
-            deg[b] += 1;
-        });
+        let mut deg = Vec::new();
+        self.degrees_into(&mut deg);
         deg.iter()
             .zip(&self.pinned)
             .filter(|(&d, &p)| d == 0 && !p)
             .count()
+    }
+
+    /// The number of live springs at each particle, into `deg` (resized to `len()`).
+    pub fn degrees_into(&self, deg: &mut Vec<u32>) {
+        deg.clear();
+        deg.resize(self.len(), 0);
+        self.for_each_spring(|a, b, _| {
+            deg[a] += 1;
+            deg[b] += 1;
+        });
     }
 
     /// Adds the spring and damping forces at state (x, v) to `f` (first `len()` entries of
