@@ -119,7 +119,6 @@ pub struct GoalSim {
     /// Partial results of the monitor pass, one per chunk.
     monitor_parts: Vec<MonitorPart>,
     fused: FusedScratch,
-    next: State,
     /// Springs over the break force at the start of the (sub-)step, removed at its end.
     pending_tear: Vec<(usize, usize)>,
     /// Whether the last step is known to be finite (the fused step checks as it goes).
@@ -321,7 +320,6 @@ impl GoalSim {
             monitor: Monitor::default(),
             monitor_parts: vec![MonitorPart::default(); n.div_ceil(MONITOR_CHUNK).max(1)],
             fused: FusedScratch::default(),
-            next: State::zeros(n + 1),
             pending_tear: Vec::new(),
             known_finite: false,
             fused_sums: None,
@@ -592,10 +590,8 @@ impl GoalSim {
         let n = self.net.len();
         let ball = self.ball_position();
         let rep = self.net.fused_symplectic_step(
-            &self.state.x,
-            &self.state.v,
-            &mut self.next.x,
-            &mut self.next.v,
+            &mut self.state.x,
+            &mut self.state.v,
             &self.inv_mass,
             self.gravity,
             &self.contact,
@@ -606,10 +602,9 @@ impl GoalSim {
         let w = self.inv_mass[n];
         for a in 0..3 {
             let vn = self.state.v[a][n] + h * (rep.ball_force[a] * w + self.gravity[a]);
-            self.next.v[a][n] = vn;
-            self.next.x[a][n] = self.state.x[a][n] + h * vn;
+            self.state.v[a][n] = vn;
+            self.state.x[a][n] += h * vn;
         }
-        std::mem::swap(&mut self.state, &mut self.next);
         self.contacts = rep.contacts;
         self.fused_sums = Some(MonitorPart {
             v2: rep.v2,

@@ -16,10 +16,15 @@ fn bits(sim: &GoalSim) -> Vec<u64> {
 fn run(overrides: &[&str], steps: u64) -> Vec<u64> {
     let scene = seed_with(overrides);
     let mut sim = GoalSim::new(&scene).unwrap();
+    // The divergence watch's energy budget too: it comes from sums the parallel sweep forms.
+    let mut budget = Vec::new();
     for _ in 0..steps {
         sim.step().unwrap();
+        budget.push(sim.energy_budget().to_bits());
     }
-    bits(&sim)
+    let mut b = bits(&sim);
+    b.extend(budget);
+    b
 }
 
 #[test]

@@ -8,8 +8,13 @@
 //! spring is in. A band first re-evaluates the springs of the two rows below it that reach into
 //! it (its halo), in the same order as the band below does, so every particle's force is the
 //! same sum in the same order whatever the band cut: the result is bit-identical for any thread
-//! count, and equal to a single-band sweep. Reads come from the state at the start of the step,
-//! writes go to a second buffer.
+//! count, and equal to a single-band sweep.
+//!
+//! The step works in place: a row is overwritten as soon as it is integrated (no spring still
+//! to come reads it), so each state line is read once and written back while it is in cache,
+//! with no second buffer to fetch lines of (half the memory traffic of a ping-pong step). The
+//! only rows a band reads but does not own, the two below it and the two above, are copied
+//! into the band's ghost rows before any band starts writing.
 
 use rayon::prelude::*;
 
@@ -18,18 +23,12 @@ use crate::contact::Contact;
 use crate::scene::DampingMode;
 use crate::Vec3s;
 
-/// One band's work: its index, its scratch, and its rows of the six output arrays.
+/// One band's work: its index, its scratch, its ghost rows, and its rows of the six state arrays.
 type BandJob<'a> = (
     usize,
     (
-        &'a mut Band,
-        (
-            (
-                ((&'a mut [f64], &'a mut [f64]), &'a mut [f64]),
-                (&'a mut [f64], &'a mut [f64]),
-            ),
-            &'a mut [f64],
-        ),
+        ((&'a mut Band, &'a [Vec<f64>; 6]), &'a mut [[f64; 7]]),
+        [&'a mut [f64]; 6],
     ),
 );
 
@@ -47,14 +46,12 @@ struct Up {
 #[derive(Debug, Clone, Default)]
 struct Band {
     acc: [Vec3s; 3],
-    f: Vec3s,
+    /// Forces on the far ends of the current row's in-row springs.
+    h: Vec3s,
     mask: Vec<f64>,
-    ball: [f64; 3],
     contacts: usize,
     over: Vec<(usize, usize)>,
     bad: bool,
-    v2: f64,
-    sx: [f64; 3],
 }
 
 /// Scratch of the fused step, kept between steps so a step allocates nothing.
@@ -64,6 +61,11 @@ pub struct FusedScratch {
     band_rows: usize,
     fixed: bool,
     bands: Vec<Band>,
+    /// Per row: Σ|v|² and Σx (x, y, z) of its new state, and the contact force on the ball
+    /// (x, y, z), summed in column order.
+    row_sums: Vec<[f64; 7]>,
+    /// Per band, the old state (x0, x1, x2, v0, v1, v2) of rows b0 − 2, b0 − 1, b1, b1 + 1.
+    ghosts: Vec<[Vec<f64>; 6]>,
     ups: Vec<Up>,
 }
 
@@ -94,17 +96,23 @@ impl FusedScratch {
         }
     }
 
-    fn fit(&mut self, nx: usize, ny: usize) {
+    fn fit(&mut self, nx: usize, ny: usize, threads: usize) {
         let band_rows = if self.fixed {
             self.band_rows.min(ny)
-        } else if nx * ny < super::PARALLEL_THRESHOLD {
+        } else if nx * ny < super::PARALLEL_THRESHOLD || threads <= 1 {
             ny
         } else {
-            // Bands of about 64 Ki particles (their scratch rows stay in cache), and at least
-            // 16 of them so both cores have work; a function of the grid only, never of the
-            // thread count.
-            (65536 / nx).min(ny.div_ceil(16)).clamp(4, ny)
+            // Each band re-evaluates the springs of the 2 rows below it and copies 4 ghost
+            // rows, so few tall bands waste least: up to 4 per thread (so a core that runs
+            // slower can hand bands over), each at least 32 rows tall where the grid allows.
+            // The cut changes no result: every particle's force is summed in the same order
+            // whatever the cut, and the sums are kept per row.
+            let per_thread = (ny / (32 * threads)).clamp(1, 4);
+            ny.div_ceil(per_thread * threads).clamp(4, ny)
         };
+        if self.row_sums.len() != ny {
+            self.row_sums = vec![[0.0; 7]; ny];
+        }
         if self.nx == nx
             && self.band_rows == band_rows
             && self.bands.len() == ny.div_ceil(band_rows)
@@ -117,10 +125,13 @@ impl FusedScratch {
         self.bands = (0..ny.div_ceil(band_rows))
             .map(|_| Band {
                 acc: [row(), row(), row()],
-                f: row(),
+                h: row(),
                 mask: vec![0.0; nx],
                 ..Band::default()
             })
+            .collect();
+        self.ghosts = (0..self.bands.len())
+            .map(|_| std::array::from_fn(|_| vec![0.0; 4 * nx]))
             .collect();
     }
 }
@@ -152,17 +163,16 @@ impl Net {
             .collect()
     }
 
-    /// One symplectic-Euler step of the net's particles `0..len()` from (x, v) into
-    /// (x_out, v_out): v' = v + dt (F/m + g), x' = x + dt v'. Contact springs to a ball centred
-    /// at `ball` are included; the ball's own update is the caller's (from
-    /// [`FusedReport::ball_force`]). `inv_mass` is 0 for pinned particles.
+    /// One symplectic-Euler step of the net's particles `0..len()`, in place:
+    /// v ← v + dt (F/m + g), x ← x + dt v (the new v), with F from the state at the start of
+    /// the step. Entries of `x` and `v` past `len()` (the ball's) are left alone. Contact
+    /// springs to a ball centred at `ball` are included; the ball's own update is the caller's
+    /// (from [`FusedReport::ball_force`]). `inv_mass` is 0 for pinned particles.
     #[allow(clippy::too_many_arguments)]
     pub fn fused_symplectic_step(
         &self,
-        x: &Vec3s,
-        v: &Vec3s,
-        x_out: &mut Vec3s,
-        v_out: &mut Vec3s,
+        x: &mut Vec3s,
+        v: &mut Vec3s,
         inv_mass: &[f64],
         gravity: [f64; 3],
         contact: &Contact,
@@ -171,7 +181,7 @@ impl Net {
         scratch: &mut FusedScratch,
     ) -> FusedReport {
         let (nx, ny) = (self.nx, self.ny);
-        scratch.fit(nx, ny);
+        scratch.fit(nx, ny, rayon::current_num_threads());
         let band_rows = scratch.band_rows;
         if scratch.ups.len() != self.families.len() {
             scratch.ups = self.up_families();
@@ -179,46 +189,84 @@ impl Net {
         let ups = std::mem::take(&mut scratch.ups);
         let chunk = band_rows * nx;
         let n = nx * ny;
-        let [xo0, xo1, xo2] = x_out;
-        let [vo0, vo1, vo2] = v_out;
-        let work = |(b, (band, ((((xa, xb), xc), (va, vb)), vc))): BandJob| {
+        let parallel = n >= super::PARALLEL_THRESHOLD;
+        // Phase 1: copies of the rows each band reads but does not own, before any writes.
+        if scratch.bands.len() > 1 {
+            let (xs, vs) = (&*x, &*v);
+            let copy = |(b, ghost): (usize, &mut [Vec<f64>; 6])| {
+                let b0 = b * band_rows;
+                let b1 = (b0 + band_rows).min(ny);
+                for (slot, r) in [
+                    b0 as isize - 2,
+                    b0 as isize - 1,
+                    b1 as isize,
+                    b1 as isize + 1,
+                ]
+                .into_iter()
+                .enumerate()
+                {
+                    if r < 0 || r as usize >= ny {
+                        continue;
+                    }
+                    let p0 = r as usize * nx;
+                    for a in 0..6 {
+                        let src = if a < 3 { &xs[a] } else { &vs[a - 3] };
+                        ghost[a][slot * nx..(slot + 1) * nx].copy_from_slice(&src[p0..p0 + nx]);
+                    }
+                }
+            };
+            // On this thread: 4 rows a band is little, and a second parallel dispatch per step
+            // (waking the pool's threads) costs more than the copy.
+            scratch.ghosts.iter_mut().enumerate().for_each(copy);
+        }
+        // Phase 2: the sweep, each band writing only its own rows.
+        let [x0, x1, x2] = x;
+        let [v0, v1, v2] = v;
+        let work = |(b, (((band, ghost), sums), own)): BandJob| {
             let b0 = b * band_rows;
             let b1 = (b0 + band_rows).min(ny);
-            let mut out = [xa, xb, xc, va, vb, vc];
+            let mut own = own;
             self.sweep_band(
-                band, &ups, b0, b1, x, v, &mut out, inv_mass, gravity, contact, ball, dt,
+                band, ghost, sums, &ups, b0, b1, &mut own, inv_mass, gravity, contact, ball, dt,
             );
         };
-        let iter = scratch.bands.iter_mut().enumerate();
-        if n < super::PARALLEL_THRESHOLD {
-            iter.zip(
-                xo0[..n]
-                    .chunks_mut(chunk)
-                    .zip(xo1[..n].chunks_mut(chunk))
-                    .zip(xo2[..n].chunks_mut(chunk))
-                    .zip(vo0[..n].chunks_mut(chunk).zip(vo1[..n].chunks_mut(chunk)))
-                    .zip(vo2[..n].chunks_mut(chunk)),
-            )
-            .map(|((b, band), o)| (b, (band, o)))
-            .for_each(work);
-        } else {
+        if parallel {
             scratch
                 .bands
                 .par_iter_mut()
+                .zip(scratch.ghosts.par_iter())
+                .zip(scratch.row_sums.par_chunks_mut(band_rows))
                 .enumerate()
                 .zip(
-                    xo0[..n]
+                    x0[..n]
                         .par_chunks_mut(chunk)
-                        .zip(xo1[..n].par_chunks_mut(chunk))
-                        .zip(xo2[..n].par_chunks_mut(chunk))
+                        .zip(x1[..n].par_chunks_mut(chunk))
+                        .zip(x2[..n].par_chunks_mut(chunk))
                         .zip(
-                            vo0[..n]
+                            v0[..n]
                                 .par_chunks_mut(chunk)
-                                .zip(vo1[..n].par_chunks_mut(chunk)),
+                                .zip(v1[..n].par_chunks_mut(chunk)),
                         )
-                        .zip(vo2[..n].par_chunks_mut(chunk)),
+                        .zip(v2[..n].par_chunks_mut(chunk)),
                 )
-                .map(|((b, band), o)| (b, (band, o)))
+                .map(|((b, band), ((((a, bb), c), (d, e)), f))| (b, (band, [a, bb, c, d, e, f])))
+                .for_each(work);
+        } else {
+            scratch
+                .bands
+                .iter_mut()
+                .zip(scratch.ghosts.iter())
+                .zip(scratch.row_sums.chunks_mut(band_rows))
+                .enumerate()
+                .zip(
+                    x0[..n]
+                        .chunks_mut(chunk)
+                        .zip(x1[..n].chunks_mut(chunk))
+                        .zip(x2[..n].chunks_mut(chunk))
+                        .zip(v0[..n].chunks_mut(chunk).zip(v1[..n].chunks_mut(chunk)))
+                        .zip(v2[..n].chunks_mut(chunk)),
+                )
+                .map(|((b, band), ((((a, bb), c), (d, e)), f))| (b, (band, [a, bb, c, d, e, f])))
                 .for_each(work);
         }
         scratch.ups = ups;
@@ -226,15 +274,15 @@ impl Net {
             finite: true,
             ..FusedReport::default()
         };
+        for s in &scratch.row_sums {
+            rep.v2 += s[0];
+            for a in 0..3 {
+                rep.sx[a] += s[1 + a];
+                rep.ball_force[a] += s[4 + a];
+            }
+        }
         for band in &mut scratch.bands {
-            for a in 0..3 {
-                rep.ball_force[a] += band.ball[a];
-            }
             rep.contacts += band.contacts;
-            rep.v2 += band.v2;
-            for a in 0..3 {
-                rep.sx[a] += band.sx[a];
-            }
             rep.over_limit.append(&mut band.over);
             if band.bad {
                 rep.finite = false;
@@ -243,28 +291,26 @@ impl Net {
         rep
     }
 
+    /// Rows b0..b1 of one band; `own` holds them (x0, x1, x2, v0, v1, v2), row b0 first.
     #[allow(clippy::too_many_arguments)]
     fn sweep_band(
         &self,
         band: &mut Band,
+        ghost: &[Vec<f64>; 6],
+        sums: &mut [[f64; 7]],
         ups: &[Up],
         b0: usize,
         b1: usize,
-        x: &Vec3s,
-        v: &Vec3s,
-        out: &mut [&mut [f64]; 6],
+        own: &mut [&mut [f64]; 6],
         inv_mass: &[f64],
         gravity: [f64; 3],
         contact: &Contact,
         ball: [f64; 3],
         dt: f64,
     ) {
-        band.ball = [0.0; 3];
         band.contacts = 0;
         band.over.clear();
         band.bad = false;
-        band.v2 = 0.0;
-        band.sx = [0.0; 3];
         for slot in band.acc.iter_mut() {
             for a in slot.iter_mut() {
                 a.fill(0.0);
@@ -272,15 +318,23 @@ impl Net {
         }
         let first = b0.saturating_sub(2);
         for r in first..b1 {
+            let rows = Rows {
+                own: [&*own[0], &*own[1], &*own[2], &*own[3], &*own[4], &*own[5]],
+                ghost_rows: std::array::from_fn(|a| &ghost[a][..]),
+                nx: self.nx,
+                b0,
+                b1,
+            };
             for up in ups {
                 let rt = r + up.dj;
                 if rt >= self.ny || (r < b0 && (rt < b0 || rt >= b1)) {
                     continue;
                 }
-                self.family_row(band, up, r, rt, b0, b1, x, v);
+                self.family_row(band, up, r, rt, b0, b1, &rows);
             }
             if r >= b0 {
-                self.integrate_row(band, r, b0, x, v, out, inv_mass, gravity, contact, ball, dt);
+                let sum = &mut sums[r - b0];
+                self.integrate_row(band, sum, r, b0, own, inv_mass, gravity, contact, ball, dt);
             }
             let slot = &mut band.acc[r % 3];
             for a in slot.iter_mut() {
@@ -292,7 +346,7 @@ impl Net {
     /// The springs of one family from source row r to row rt: forces into the rolling rows
     /// (on the source end, and its negative on the far end), and the tension check.
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     fn family_row(
         &self,
         band: &mut Band,
@@ -301,8 +355,7 @@ impl Net {
         rt: usize,
         b0: usize,
         b1: usize,
-        x: &Vec3s,
-        v: &Vec3s,
+        rows: &Rows,
     ) {
         let nx = self.nx as isize;
         let di = up.di;
@@ -327,27 +380,14 @@ impl Net {
         }
         let p0 = r * self.nx + i0;
         let q0 = rt * self.nx + j0;
+        let (pr, qr) = (rows.row(r), rows.row(rt));
+        let sp = |a: usize| &pr[a][i0..i0 + len];
+        let sq = |a: usize| &qr[a][j0..j0 + len];
         let args = SpringRow {
-            xp: [
-                &x[0][p0..p0 + len],
-                &x[1][p0..p0 + len],
-                &x[2][p0..p0 + len],
-            ],
-            xq: [
-                &x[0][q0..q0 + len],
-                &x[1][q0..q0 + len],
-                &x[2][q0..q0 + len],
-            ],
-            vp: [
-                &v[0][p0..p0 + len],
-                &v[1][p0..p0 + len],
-                &v[2][p0..p0 + len],
-            ],
-            vq: [
-                &v[0][q0..q0 + len],
-                &v[1][q0..q0 + len],
-                &v[2][q0..q0 + len],
-            ],
+            xp: [sp(0), sp(1), sp(2)],
+            xq: [sq(0), sq(1), sq(2)],
+            vp: [sp(3), sp(4), sp(5)],
+            vq: [sq(3), sq(4), sq(5)],
             mask: &band.mask[..len],
             k: self.stiffness,
             kd: self.damping,
@@ -357,24 +397,17 @@ impl Net {
         let axial = self.damping_mode == DampingMode::Axial;
         let (src_in, tgt_in) = (r >= b0, rt >= b0 && rt < b1);
         let over = if rt == r {
-            // Both ends in this row: forces to a temporary row, then added at both ends.
-            let [fx, fy, fz] = &mut band.f;
-            let over = springs(
-                &args,
-                intact,
-                axial,
-                Temp([&mut fx[..len], &mut fy[..len], &mut fz[..len]]),
-            );
-            let s = &mut band.acc[r % 3];
-            for (acc, f) in s.iter_mut().zip(band.f.iter()) {
-                for (a, f) in acc[i0..i1].iter_mut().zip(&f[..len]) {
-                    *a += f;
-                }
-                for (a, f) in acc[j0..j0 + len].iter_mut().zip(&f[..len]) {
-                    *a -= f;
-                }
-            }
-            over
+            // Both ends in this row: the far ends' forces go to a row of their own (`h`, added
+            // in at integration), so the two ends never alias and the loop vectorises.
+            let [sx, sy, sz] = &mut band.acc[r % 3];
+            let [hx, hy, hz] = &mut band.h;
+            let src = [&mut sx[i0..i1], &mut sy[i0..i1], &mut sz[i0..i1]];
+            let tgt = [
+                &mut hx[j0..j0 + len],
+                &mut hy[j0..j0 + len],
+                &mut hz[j0..j0 + len],
+            ];
+            springs(&args, intact, axial, Both(src, tgt))
         } else {
             let [s0, s1, s2] = &mut band.acc;
             let (src, tgt) = match (r % 3, rt % 3) {
@@ -418,16 +451,15 @@ impl Net {
         }
     }
 
-    /// Contact springs, gravity and the symplectic-Euler update of row r.
+    /// Contact springs, gravity and the symplectic-Euler update of row r, in place.
     #[allow(clippy::too_many_arguments)]
     fn integrate_row(
         &self,
         band: &mut Band,
+        sum: &mut [f64; 7],
         r: usize,
         b0: usize,
-        x: &Vec3s,
-        v: &Vec3s,
-        out: &mut [&mut [f64]; 6],
+        own: &mut [&mut [f64]; 6],
         inv_mass: &[f64],
         gravity: [f64; 3],
         contact: &Contact,
@@ -438,10 +470,15 @@ impl Net {
         let p0 = r * nx;
         let o0 = (r - b0) * nx;
         let acc = &mut band.acc[r % 3];
+        let mut ball_force = [0.0; 3];
         // Contact springs: a cheap distance pass first; the spring pass only where needed.
         let r2 = contact.activation_distance * contact.activation_distance;
         let mut near = false;
-        let (rx, ry, rz) = (&x[0][p0..p0 + nx], &x[1][p0..p0 + nx], &x[2][p0..p0 + nx]);
+        let (rx, ry, rz) = (
+            &own[0][o0..o0 + nx],
+            &own[1][o0..o0 + nx],
+            &own[2][o0..o0 + nx],
+        );
         for i in 0..nx {
             let dx = rx[i] - ball[0];
             let dy = ry[i] - ball[1];
@@ -450,8 +487,7 @@ impl Net {
         }
         if near {
             for i in 0..nx {
-                let p = p0 + i;
-                let d = [x[0][p] - ball[0], x[1][p] - ball[1], x[2][p] - ball[2]];
+                let d = [rx[i] - ball[0], ry[i] - ball[1], rz[i] - ball[2]];
                 let l2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
                 if l2 >= r2 {
                     continue;
@@ -460,51 +496,86 @@ impl Net {
                     band.contacts += 1;
                     for a in 0..3 {
                         acc[a][i] += fc[a];
-                        band.ball[a] -= fc[a];
+                        ball_force[a] -= fc[a];
                     }
                 }
             }
         }
         let w = &inv_mass[p0..p0 + nx];
-        let mut bad = false;
-        let (xo, vo) = out.split_at_mut(3);
+        // The row's sums for the divergence watch, while the row is in registers: eight lanes
+        // in a fixed order, so they vectorise and give the same bits whatever the thread count.
+        // They also stand for the finite check: a NaN or an infinity in the row makes them
+        // non-finite (v² ≥ 0 never cancels; so do |v| > 1e154 and an overflowing Σx, which
+        // only an exploded state reaches).
+        let mut v2 = [0.0f64; 8];
+        let mut sx = [[0.0f64; 8]; 3];
+        let (xo, vo) = own.split_at_mut(3);
         for a in 0..3 {
             let g = gravity[a];
             let f = &acc[a][..nx];
-            let (xs, vs) = (&x[a][p0..p0 + nx], &v[a][p0..p0 + nx]);
-            let xo = &mut xo[a][o0..o0 + nx];
-            let vo = &mut vo[a][o0..o0 + nx];
-            for i in 0..nx {
-                let acc_i = if w[i] > 0.0 { f[i] * w[i] + g } else { 0.0 };
-                let vn = vs[i] + dt * acc_i;
-                let xn = xs[i] + dt * vn;
-                vo[i] = vn;
-                xo[i] = xn;
-                bad |= !(vn.is_finite() & xn.is_finite());
+            let h = &mut band.h[a][..nx];
+            let xs = &mut xo[a][o0..o0 + nx];
+            let vs = &mut vo[a][o0..o0 + nx];
+            // Three simple passes over the row (in L1 by now), each of which vectorises.
+            for (((v, &f), h), &w) in vs.iter_mut().zip(f).zip(h.iter_mut()).zip(w) {
+                let gs = if w > 0.0 { g } else { 0.0 };
+                *v += dt * ((f + *h) * w + gs);
+                *h = 0.0;
+            }
+            for (x, &v) in xs.iter_mut().zip(vs.iter()) {
+                *x += dt * v;
+            }
+            let lanes = &mut sx[a];
+            let full = nx - nx % 8;
+            for (xs, vs) in xs[..full].chunks_exact(8).zip(vs[..full].chunks_exact(8)) {
+                for l in 0..8 {
+                    v2[l] += vs[l] * vs[l];
+                    lanes[l] += xs[l];
+                }
+            }
+            for i in full..nx {
+                v2[i - full] += vs[i] * vs[i];
+                lanes[i - full] += xs[i];
             }
         }
-        band.bad |= bad;
-        // The row's sums for the divergence watch, while the row is in cache: eight lanes in a
-        // fixed order, so they vectorise and give the same bits whatever the thread count.
-        let (xo, vo) = out.split_at(3);
-        let (vx, vy, vz) = (
-            &vo[0][o0..o0 + nx],
-            &vo[1][o0..o0 + nx],
-            &vo[2][o0..o0 + nx],
-        );
-        let mut lanes = [0.0f64; 8];
-        for (t, l) in (0..nx).zip((0..8).cycle()) {
-            lanes[l] += vx[t] * vx[t] + vy[t] * vy[t] + vz[t] * vz[t];
-        }
-        band.v2 += lane_sum(&lanes);
-        for a in 0..3 {
-            let xs = &xo[a][o0..o0 + nx];
-            let mut lanes = [0.0f64; 8];
-            for (t, l) in (0..nx).zip((0..8).cycle()) {
-                lanes[l] += xs[t];
-            }
-            band.sx[a] += lane_sum(&lanes);
-        }
+        let v2 = lane_sum(&v2);
+        let sx = sx.map(|l| lane_sum(&l));
+        band.bad |= !(v2.is_finite() && sx.iter().all(|s| s.is_finite()));
+        *sum = [
+            v2,
+            sx[0],
+            sx[1],
+            sx[2],
+            ball_force[0],
+            ball_force[1],
+            ball_force[2],
+        ];
+    }
+}
+
+/// The rows a band reads: its own (row b0 first) and its ghost rows (b0 − 2, b0 − 1, b1,
+/// b1 + 1), for x0, x1, x2, v0, v1, v2.
+struct Rows<'a> {
+    own: [&'a [f64]; 6],
+    ghost_rows: [&'a [f64]; 6],
+    nx: usize,
+    b0: usize,
+    b1: usize,
+}
+
+impl Rows<'_> {
+    /// The six arrays of row r (b0 − 2 ≤ r < b1 + 2).
+    #[inline(always)]
+    fn row(&self, r: usize) -> [&[f64]; 6] {
+        let nx = self.nx;
+        let (src, o): (&[&[f64]; 6], usize) = if r < self.b0 {
+            (&self.ghost_rows, (r + 2 - self.b0) * nx)
+        } else if r >= self.b1 {
+            (&self.ghost_rows, (2 + r - self.b1) * nx)
+        } else {
+            (&self.own, (r - self.b0) * nx)
+        };
+        std::array::from_fn(|a| &src[a][o..o + nx])
     }
 }
 
@@ -532,23 +603,12 @@ trait Sink {
     fn put(&mut self, t: usize, f: [f64; 3]);
 }
 
-/// Into a temporary row.
-struct Temp<'a>([&'a mut [f64]; 3]);
 /// Added at the source end, subtracted at the far end.
 struct Both<'a>([&'a mut [f64]; 3], [&'a mut [f64]; 3]);
 /// Source end only (the far end lies in another band).
 struct Src<'a>([&'a mut [f64]; 3]);
 /// Far end only (a halo row: the source lies in the band below).
 struct Tgt<'a>([&'a mut [f64]; 3]);
-
-impl Sink for Temp<'_> {
-    #[inline(always)]
-    fn put(&mut self, t: usize, f: [f64; 3]) {
-        self.0[0][t] = f[0];
-        self.0[1][t] = f[1];
-        self.0[2][t] = f[2];
-    }
-}
 
 impl Sink for Both<'_> {
     #[inline(always)]
@@ -589,10 +649,22 @@ fn springs<S: Sink>(a: &SpringRow, intact: bool, axial: bool, sink: S) -> bool {
     }
 }
 
+/// `a * b + c`, fused into one rounding where the CPU has FMA (the build's target features
+/// decide, so a given binary gives the same bits whatever the thread count), two otherwise.
+#[inline(always)]
+fn fma(a: f64, b: f64, c: f64) -> f64 {
+    if cfg!(target_feature = "fma") {
+        a.mul_add(b, c)
+    } else {
+        a * b + c
+    }
+}
+
 /// Forces of a row of springs on their source ends, into `sink`; returns whether any elastic
-/// tension exceeds the limit. `MASKED`: multiply by the alive mask (a row with broken springs);
-/// `AXIAL`: damping along the spring only. Written so the loop vectorises: no branches, no
-/// order-dependent floating-point reductions.
+/// tension may exceed the limit (then the caller checks each spring exactly). `MASKED`:
+/// multiply by the alive mask (a row with broken springs); `AXIAL`: damping along the spring
+/// only. Written so the loop vectorises: no branches, no order-dependent floating-point
+/// reductions.
 #[inline(always)]
 fn spring_row<const MASKED: bool, const AXIAL: bool, S: Sink>(a: &SpringRow, mut sink: S) -> bool {
     let len = a.mask.len();
@@ -601,25 +673,42 @@ fn spring_row<const MASKED: bool, const AXIAL: bool, S: Sink>(a: &SpringRow, mut
     let (vxp, vyp, vzp) = (&a.vp[0][..len], &a.vp[1][..len], &a.vp[2][..len]);
     let (vxq, vyq, vzq) = (&a.vq[0][..len], &a.vq[1][..len], &a.vq[2][..len]);
     let mask = a.mask;
-    let (k, kd, rest, limit) = (a.k, a.kd, a.rest, a.limit);
+    let (k, kd, rest) = (a.k, a.kd, a.rest);
+    // k (l − L) > limit ⇔ l² > (L + limit/k)² (for k > 0): a test on l², a little loose so
+    // rounding never hides a spring that the exact check would break.
+    let lim = rest + a.limit / k;
+    let lim2 = if k > 0.0 && lim.is_finite() {
+        lim * lim * (1.0 - 1e-9)
+    } else {
+        f64::INFINITY
+    };
+    let k_rest = k * rest;
     let mut over = false;
     for t in 0..len {
         let dx = xq[t] - xp[t];
         let dy = yq[t] - yp[t];
         let dz = zq[t] - zp[t];
-        let l = (dx * dx + dy * dy + dz * dz).sqrt();
+        let l2 = fma(dx, dx, fma(dy, dy, dz * dz));
+        let l = l2.sqrt();
         let inv_l = if l > 0.0 { 1.0 / l } else { 0.0 };
         let m = if MASKED { mask[t] } else { 1.0 };
-        let stretch = k * (l - rest) * m;
-        over |= stretch > limit;
-        let e = stretch * inv_l;
+        over |= (l2 > lim2) & (m > 0.0);
+        let e = if MASKED {
+            fma(-k_rest, inv_l, k) * m
+        } else {
+            fma(-k_rest, inv_l, k)
+        };
         let (dvx, dvy, dvz) = (vxq[t] - vxp[t], vyq[t] - vyp[t], vzq[t] - vzp[t]);
         let f = if AXIAL {
-            let c = kd * m * (dvx * dx + dvy * dy + dvz * dz) * inv_l * inv_l;
+            let c = kd * m * fma(dvx, dx, fma(dvy, dy, dvz * dz)) * inv_l * inv_l;
             [(e + c) * dx, (e + c) * dy, (e + c) * dz]
         } else {
             let kdm = kd * m;
-            [e * dx + kdm * dvx, e * dy + kdm * dvy, e * dz + kdm * dvz]
+            [
+                fma(e, dx, kdm * dvx),
+                fma(e, dy, kdm * dvy),
+                fma(e, dz, kdm * dvz),
+            ]
         };
         sink.put(t, f);
     }
@@ -699,12 +788,10 @@ mod tests {
             assert!(contacts > 0, "the test should exercise contacts");
             let mut results = Vec::new();
             for rows in [29, 1, 2, 5, 8] {
-                let mut xo = crate::integrate::zeros3(n);
-                let mut vo = crate::integrate::zeros3(n);
+                let (mut xo, mut vo) = (x.clone(), v.clone());
                 let mut sc = FusedScratch::with_band_rows(rows);
-                let rep = net.fused_symplectic_step(
-                    &x, &v, &mut xo, &mut vo, &w, g, &contact, ball, dt, &mut sc,
-                );
+                let rep =
+                    net.fused_symplectic_step(&mut xo, &mut vo, &w, g, &contact, ball, dt, &mut sc);
                 assert_eq!(rep.contacts, contacts);
                 assert!(rep.finite);
                 for a in 0..3 {
@@ -731,10 +818,12 @@ mod tests {
                 expect.sort();
                 assert!(!expect.is_empty());
                 assert_eq!(over, expect, "{rows} rows per band");
+                let sums = [rep.v2, rep.sx[0], rep.sx[1], rep.sx[2]];
                 let bits: Vec<u64> = xo
                     .iter()
                     .chain(&vo)
                     .flat_map(|a| a.iter().map(|x| x.to_bits()))
+                    .chain(rep.ball_force.iter().chain(&sums).map(|x| x.to_bits()))
                     .collect();
                 results.push(bits);
             }
@@ -748,11 +837,8 @@ mod tests {
     fn non_finite_input_is_reported() {
         let (net, mut x, v, w, contact, ball) = setup(DampingMode::Relative);
         x[1][100] = f64::NAN;
-        let n = net.len();
-        let (mut xo, mut vo) = (crate::integrate::zeros3(n), crate::integrate::zeros3(n));
+        let (mut xo, mut vo) = (x.clone(), v.clone());
         let rep = net.fused_symplectic_step(
-            &x,
-            &v,
             &mut xo,
             &mut vo,
             &w,
