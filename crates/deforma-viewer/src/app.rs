@@ -20,6 +20,9 @@ pub struct Options {
     pub frames: u32,
     /// Window size in logical pixels.
     pub size: (u32, u32),
+    /// Draw this many frames at the wall clock (after 30 warm-up frames), print the measured
+    /// frame rate as one JSON line, and exit (native only).
+    pub measure: Option<u32>,
     /// Whether file paths can be used for loading and saving.
     pub files: bool,
 }
@@ -65,6 +68,10 @@ struct App {
     far: f32,
     home: (Vec3, Vec3),
     springs: Gm<InstancedMesh, PhysicalMaterial>,
+    /// The net drawn as a surface, with the (particles, live springs) it was built for.
+    surface: Option<(Gm<Mesh, PhysicalMaterial>, (usize, usize))>,
+    /// Whether the spring instances are cleared (the surface is drawn instead).
+    springs_cleared: bool,
     pins: Gm<InstancedMesh, PhysicalMaterial>,
     ball: Gm<Mesh, PhysicalMaterial>,
     sea: Option<(Gm<Mesh, PhysicalMaterial>, usize)>,
@@ -129,6 +136,8 @@ impl App {
             far,
             home: (pos, target),
             springs,
+            surface: None,
+            springs_cleared: false,
             pins,
             ball,
             sea: None,
@@ -294,9 +303,51 @@ impl App {
     fn refresh_geometry(&mut self) {
         match &self.sim {
             Sim::Goal(g) => {
-                self.springs
-                    .geometry
-                    .set_instances(&draw::spring_instances(g));
+                let live = g.net.live_springs();
+                let key = (g.net.len(), live);
+                if self.panel.net_style.surface(live) {
+                    if !self.springs_cleared {
+                        self.springs.geometry.set_instances(&Instances::default());
+                        self.springs_cleared = true;
+                    }
+                    match &mut self.surface {
+                        // Same net, no spring broken since: new positions, normals, colours.
+                        Some((gm, k)) if *k == key => {
+                            #[allow(deprecated)]
+                            {
+                                let m = &mut gm.geometry;
+                                m.positions_mut().fill(&draw::surface_positions(g));
+                                if let Some(b) = m.normals_mut() {
+                                    b.fill(&draw::surface_normals(g));
+                                }
+                                if let Some(b) = m.colors_mut() {
+                                    b.fill(&draw::surface_colours(g));
+                                }
+                            }
+                        }
+                        // A new net, or a tear: the triangles change too.
+                        _ => {
+                            let mut m = PhysicalMaterial::new_opaque(
+                                &self.ctx,
+                                &CpuMaterial {
+                                    albedo: Srgba::WHITE,
+                                    roughness: 0.7,
+                                    metallic: 0.0,
+                                    ..Default::default()
+                                },
+                            );
+                            m.render_states.cull = Cull::None;
+                            let mesh = Mesh::new(&self.ctx, &draw::surface_mesh(g));
+                            self.surface = Some((Gm::new(mesh, m), key));
+                        }
+                    }
+                } else {
+                    self.surface = None;
+                    self.springs_cleared = false;
+                    self.springs
+                        .geometry
+                        .set_instances(&draw::spring_instances(g));
+                }
                 self.pins.geometry.set_instances(&draw::pin_instances(g));
                 self.ball
                     .geometry
@@ -363,7 +414,11 @@ impl App {
         let lights: [&dyn Light; 3] = [&self.ambient, &self.sun, &self.fill];
         match &self.sim {
             Sim::Goal(_) => {
-                screen.render(&self.camera, &self.springs, &lights);
+                if let Some((gm, _)) = &self.surface {
+                    screen.render(&self.camera, gm, &lights);
+                } else {
+                    screen.render(&self.camera, &self.springs, &lights);
+                }
                 screen.render(&self.camera, &self.pins, &lights);
                 screen.render(&self.camera, &self.ball, &lights);
             }
@@ -496,6 +551,12 @@ pub fn run(opts: Options) -> Result<(), String> {
     let window = Window::new(WindowSettings {
         title: format!("deforma — {}", opts.scene.name),
         initial_size: Some(opts.size),
+        // No multisampling: with a software GL (no GPU) it multiplies the cost of every
+        // pixel, and the frame rate is what the viewer must keep.
+        surface_settings: SurfaceSettings {
+            multisamples: 0,
+            ..Default::default()
+        },
         max_size: if opts.screenshot.is_some() {
             Some(opts.size)
         } else {
@@ -510,6 +571,12 @@ pub fn run(opts: Options) -> Result<(), String> {
     let screenshot = opts.screenshot.clone();
     #[cfg(not(target_arch = "wasm32"))]
     let frames = opts.frames.max(1);
+    let measure = opts.measure;
+    // (wall ms, simulated s, steps) at the end of the warm-up, for --measure.
+    let mut measure_start = (0.0, 0.0, 0u64);
+    let mut frame_ms: Vec<f64> = Vec::new();
+    // (stepping, geometry upload) wall ms per measured frame.
+    let mut work_ms: Vec<(f64, f64)> = Vec::new();
     window.render_loop(move |mut input| {
         app.frame += 1;
         // 1. The panel (it takes the pointer and keyboard events it uses).
@@ -588,13 +655,16 @@ pub fn run(opts: Options) -> Result<(), String> {
             input.elapsed_time
         };
         app.pacer.speed = app.panel.speed;
+        let mut sim_ms = 0.0;
         if !app.panel.paused {
             let due = app.pacer.due(elapsed, app.sim.dt());
             if screenshot.is_some() {
                 app.pacer.budget_ms = f64::INFINITY;
             }
             let t0 = app.sim.time();
+            let t_sim = crate::clock::now_ms();
             sim::advance(&mut app.sim, &mut app.pacer, due, &mut app.figures);
+            sim_ms = crate::clock::now_ms() - t_sim;
             app.figures.realtime = (app.sim.time() - t0) / (elapsed.max(1e-3) * 1e-3);
             app.sim.observe(&mut app.figures);
         } else {
@@ -611,7 +681,9 @@ pub fn run(opts: Options) -> Result<(), String> {
             };
         }
         // 4. Draw.
+        let t_geo = crate::clock::now_ms();
         app.refresh_geometry();
+        let geometry_ms = crate::clock::now_ms() - t_geo;
         let screen = input.screen();
         let [r, g, b] = draw::BACKGROUND;
         screen.clear(ClearState::color_and_depth(r, g, b, 1.0, 1.0));
@@ -621,7 +693,48 @@ pub fn run(opts: Options) -> Result<(), String> {
         if app.frame <= 60 || app.frame % 30 == 0 {
             crate::web::report_status(&app.status_json(input.viewport));
         }
-        // 5. Screenshot.
+        // 5. The frame-rate measurement.
+        if let Some(n) = measure {
+            const WARM_UP: u32 = 30;
+            if app.frame == WARM_UP {
+                measure_start = (crate::clock::now_ms(), app.sim.time(), app.figures.steps);
+            } else if app.frame > WARM_UP {
+                frame_ms.push(input.elapsed_time);
+                work_ms.push((sim_ms, geometry_ms));
+            }
+            if app.frame >= WARM_UP + n {
+                let wall = (crate::clock::now_ms() - measure_start.0) * 1e-3;
+                let mut sorted = frame_ms.clone();
+                sorted.sort_by(f64::total_cmp);
+                let pct = |q: f64| sorted[((sorted.len() - 1) as f64 * q).round() as usize];
+                let mean = |f: fn(&(f64, f64)) -> f64| {
+                    work_ms.iter().map(f).sum::<f64>() / work_ms.len().max(1) as f64
+                };
+                let springs = match &app.sim {
+                    Sim::Goal(g) => g.net.live_springs(),
+                    Sim::Sea(_) => 0,
+                };
+                println!(
+                    "{{\"frames\":{n},\"seconds\":{wall:.3},\"fps\":{:.1},\"frame_ms_median\":{:.2},\"frame_ms_p95\":{:.2},\"stepping_ms_mean\":{:.2},\"geometry_ms_mean\":{:.2},\"sim_seconds\":{:.4},\"realtime\":{:.3},\"steps\":{},\"net_drawn_as\":{:?},\"springs_live\":{springs},\"width\":{},\"height\":{}}}",
+                    n as f64 / wall,
+                    pct(0.5),
+                    pct(0.95),
+                    mean(|w| w.0),
+                    mean(|w| w.1),
+                    app.sim.time() - measure_start.1,
+                    (app.sim.time() - measure_start.1) / wall,
+                    app.figures.steps - measure_start.2,
+                    if app.surface.is_some() { "surface" } else { "springs" },
+                    input.viewport.width,
+                    input.viewport.height,
+                );
+                return FrameOutput {
+                    exit: true,
+                    ..Default::default()
+                };
+            }
+        }
+        // 6. Screenshot.
         #[cfg(not(target_arch = "wasm32"))]
         if let Some(path) = &screenshot {
             if app.frame >= frames {

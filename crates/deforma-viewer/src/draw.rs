@@ -241,3 +241,224 @@ pub fn sea_colours(map: &deforma::waves::HeightMap, lo: f64, hi: f64) -> Vec<Vec
         .map(Srgba::to_linear_srgb)
         .collect()
 }
+
+/// How the goal net is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum NetStyle {
+    /// Springs up to [`AUTO_SURFACE_SPRINGS`] live springs, the surface above.
+    #[default]
+    Auto,
+    /// Every live spring as a cylinder coloured by its load.
+    Springs,
+    /// The net as a cloth: the grid's cells between whole structural springs, coloured by the
+    /// load of the springs at each node.
+    Surface,
+}
+
+/// Above this many live springs, [`NetStyle::Auto`] draws the surface: a cylinder per spring
+/// is a few dozen triangles, and a 200 × 200 net has 240 000 springs.
+pub const AUTO_SURFACE_SPRINGS: usize = 20_000;
+
+impl NetStyle {
+    /// Whether a net with `live` springs is drawn as a surface.
+    pub fn surface(self, live: usize) -> bool {
+        match self {
+            NetStyle::Auto => live > AUTO_SURFACE_SPRINGS,
+            NetStyle::Springs => false,
+            NetStyle::Surface => true,
+        }
+    }
+}
+
+/// Whether the structural spring between nodes a = (i, j) and b = a + (di, dj) is whole; true
+/// when the layout has no structural springs along that axis (the cell is then always drawn).
+fn edge_whole(net: &deforma::net::Net, i: usize, j: usize, di: usize, dj: usize) -> bool {
+    use deforma::net::SpringKind;
+    let fam = net.families.iter().find(|f| {
+        f.kind == SpringKind::Structural && f.di.unsigned_abs() == di && f.dj.unsigned_abs() == dj
+    });
+    match fam {
+        None => true,
+        // The family is stored from one end; its bit sits at that end.
+        Some(f) if f.di >= 0 && f.dj >= 0 => f.is_alive(i, j),
+        Some(f) => f.is_alive(i + di, j + dj),
+    }
+}
+
+/// The surface's triangles: two per grid cell, each kept while its two structural edges
+/// along the grid are whole (so tears open holes).
+pub fn surface_indices(net: &deforma::net::Net) -> Vec<u32> {
+    let (nx, ny) = (net.nx, net.ny);
+    let id = |i: usize, j: usize| (j * nx + i) as u32;
+    let mut out = Vec::with_capacity(6 * nx.saturating_sub(1) * ny.saturating_sub(1));
+    for j in 0..ny.saturating_sub(1) {
+        for i in 0..nx.saturating_sub(1) {
+            // (i, j) (i+1, j) (i+1, j+1): the bottom edge and the right edge.
+            if edge_whole(net, i, j, 1, 0) && edge_whole(net, i + 1, j, 0, 1) {
+                out.extend([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            }
+            // (i, j) (i+1, j+1) (i, j+1): the left edge and the top edge.
+            if edge_whole(net, i, j, 0, 1) && edge_whole(net, i, j + 1, 1, 0) {
+                out.extend([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+    }
+    out
+}
+
+/// The net's positions (particles only, not the ball).
+pub fn surface_positions(g: &GoalSim) -> Vec<Vec3> {
+    (0..g.net.len()).map(|p| p3(&g.state.x, p)).collect()
+}
+
+/// Node normals from central differences along the grid.
+pub fn surface_normals(g: &GoalSim) -> Vec<Vec3> {
+    let (nx, ny) = (g.net.nx, g.net.ny);
+    let x = &g.state.x;
+    let mut out = Vec::with_capacity(nx * ny);
+    for j in 0..ny {
+        for i in 0..nx {
+            let (i0, i1) = (i.saturating_sub(1), (i + 1).min(nx - 1));
+            let (j0, j1) = (j.saturating_sub(1), (j + 1).min(ny - 1));
+            let du = p3(x, j * nx + i1) - p3(x, j * nx + i0);
+            let dv = p3(x, j1 * nx + i) - p3(x, j0 * nx + i);
+            let n = du.cross(dv);
+            let m = n.magnitude();
+            out.push(if m > 0.0 { n / m } else { vec3(0.0, 0.0, 1.0) });
+        }
+    }
+    out
+}
+
+/// Node colours by load: the largest of the loads of the structural springs to the node's
+/// right and above it (as in [`spring_instances`]).
+pub fn surface_srgb(g: &GoalSim) -> Vec<Srgba> {
+    let (nx, ny) = (g.net.nx, g.net.ny);
+    let x = &g.state.x;
+    let (k, brk) = (g.net.stiffness, g.net.break_force);
+    let (sx, sy) = (g.net.spacing[0], g.net.spacing[1]);
+    let load = |a: usize, b: usize, rest: f64| {
+        let l = (p3(x, b) - p3(x, a)).magnitude() as f64;
+        let stretch = l - rest;
+        if brk.is_finite() {
+            k * stretch / brk
+        } else {
+            stretch / rest / 0.5
+        }
+    };
+    let mut out = Vec::with_capacity(nx * ny);
+    for j in 0..ny {
+        for i in 0..nx {
+            let p = j * nx + i;
+            let mut m: Option<f64> = None;
+            if i + 1 < nx {
+                m = Some(load(p, p + 1, sx));
+            }
+            if j + 1 < ny {
+                let l = load(p, p + nx, sy);
+                m = Some(m.map_or(l, |a| if l.abs() > a.abs() { l } else { a }));
+            }
+            out.push(strain_colour(m.unwrap_or(0.0)));
+        }
+    }
+    out
+}
+
+/// [`surface_srgb`] in linear RGB, as three-d's vertex buffers hold colours (through a table:
+/// three `powf` a node were a third of the frame's geometry time on a 200 × 200 net).
+pub fn surface_colours(g: &GoalSim) -> Vec<Vec4> {
+    static LINEAR: std::sync::OnceLock<[f32; 256]> = std::sync::OnceLock::new();
+    let t = LINEAR
+        .get_or_init(|| std::array::from_fn(|c| Srgba::new(c as u8, 0, 0, 255).to_linear_srgb().x));
+    surface_srgb(g)
+        .iter()
+        .map(|c| vec4(t[c.r as usize], t[c.g as usize], t[c.b as usize], 1.0))
+        .collect()
+}
+
+/// The surface as a mesh.
+pub fn surface_mesh(g: &GoalSim) -> CpuMesh {
+    CpuMesh {
+        positions: Positions::F32(surface_positions(g)),
+        normals: Some(surface_normals(g)),
+        colors: Some(surface_srgb(g)),
+        indices: Indices::U32(surface_indices(&g.net)),
+        ..Default::default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use deforma::scene::Scene;
+
+    fn sim(nodes: [usize; 2], layout: &str) -> GoalSim {
+        let scene = Scene::from_toml_with(
+            Scene::builtin_text("goal").unwrap(),
+            &[
+                format!("net.nodes=[{},{}]", nodes[0], nodes[1]),
+                format!("net.layout={layout}"),
+            ],
+        )
+        .unwrap();
+        GoalSim::new(&scene).unwrap()
+    }
+
+    #[test]
+    fn auto_style_switches_to_the_surface_above_the_spring_count() {
+        assert!(!NetStyle::Auto.surface(AUTO_SURFACE_SPRINGS));
+        assert!(NetStyle::Auto.surface(AUTO_SURFACE_SPRINGS + 1));
+        assert!(NetStyle::Surface.surface(1));
+        assert!(!NetStyle::Springs.surface(usize::MAX));
+    }
+
+    #[test]
+    fn the_surface_has_two_triangles_a_cell_and_a_cut_opens_two() {
+        let mut g = sim([9, 7], "structural-shear");
+        let whole = surface_indices(&g.net);
+        assert_eq!(whole.len(), 3 * 2 * 8 * 6);
+        assert!(whole.iter().all(|&i| (i as usize) < g.net.len()));
+        // Cut the horizontal structural spring (3, 2)–(4, 2): the triangle of cell (3, 2)
+        // that has it as its bottom edge goes, and the one of cell (3, 1) that has it on top.
+        let h = g
+            .net
+            .families
+            .iter()
+            .position(|f| f.kind == deforma::net::SpringKind::Structural && f.dj == 0)
+            .unwrap();
+        let f = &mut g.net.families[h];
+        if f.di > 0 {
+            f.cut(3, 2);
+        } else {
+            f.cut(4, 2);
+        }
+        let torn = surface_indices(&g.net);
+        assert_eq!(torn.len(), whole.len() - 6);
+        let id = |i: usize, j: usize| (j * 9 + i) as u32;
+        let tris: Vec<&[u32]> = torn.chunks(3).collect();
+        assert!(!tris.contains(&&[id(3, 2), id(4, 2), id(4, 3)][..]));
+        assert!(!tris.contains(&&[id(3, 1), id(4, 2), id(3, 2)][..]));
+    }
+
+    #[test]
+    fn a_layout_without_structural_springs_draws_every_cell() {
+        let g = sim([6, 5], "shear");
+        assert_eq!(surface_indices(&g.net).len(), 3 * 2 * 5 * 4);
+    }
+
+    #[test]
+    fn the_surface_buffers_have_a_node_each_and_unit_normals() {
+        let g = sim([12, 10], "structural");
+        assert_eq!(surface_positions(&g).len(), 120);
+        assert_eq!(surface_colours(&g).len(), 120);
+        let n = surface_normals(&g);
+        assert_eq!(n.len(), 120);
+        assert!(n.iter().all(|v| (v.magnitude() - 1.0).abs() < 1e-5));
+        // The flat net at rest: normals along ±z, colours those of an unloaded spring.
+        assert!(n.iter().all(|v| v.z.abs() > 0.999));
+        let rest = strain_colour(0.0).to_linear_srgb();
+        assert!(surface_colours(&g)
+            .iter()
+            .all(|c| (c.x - rest.x).abs() < 1e-6 && (c.y - rest.y).abs() < 1e-6));
+    }
+}

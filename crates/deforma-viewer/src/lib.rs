@@ -99,6 +99,7 @@ pub fn web_main() {
         screenshot: None,
         frames: 0,
         size: (1280, 720),
+        measure: None,
         files: false,
     };
     if let Err(e) = run(opts) {

@@ -3,11 +3,13 @@
 
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: deforma-viewer [SCENE] [--set KEY=VALUE]... [--screenshot PATH.png|PATH.ppm] [--frames N] [--size WIDTHxHEIGHT]
+const USAGE: &str = "usage: deforma-viewer [SCENE] [--set KEY=VALUE]... [--screenshot PATH.png|PATH.ppm] [--frames N] [--size WIDTHxHEIGHT] [--measure N]
 
 SCENE is a built-in scene name (default goal; `deforma scenes` lists them) or a TOML file.
 --screenshot draws N frames (default 30, each 1/60 s of simulated time), writes the frame buffer
 to PATH, prints where the ball and the net are on screen as one JSON line, and exits.
+--measure draws N frames at the wall clock after 30 warm-up frames, prints the frame rate, the
+frame times and how fast the simulation kept up as one JSON line, and exits.
 Keys: space pause, s step, r reset, g shoot again, c camera, 1-7 layouts; drag to orbit, scroll to zoom.";
 
 fn parse(args: &[String]) -> Result<deforma_viewer::Options, String> {
@@ -15,6 +17,7 @@ fn parse(args: &[String]) -> Result<deforma_viewer::Options, String> {
     let mut set = Vec::new();
     let mut screenshot = None;
     let mut frames = 30u32;
+    let mut measure = None;
     let mut size = (1280u32, 720u32);
     let mut it = args.iter();
     while let Some(a) = it.next() {
@@ -39,6 +42,15 @@ fn parse(args: &[String]) -> Result<deforma_viewer::Options, String> {
                     .ok()
                     .filter(|&n| n >= 1)
                     .ok_or_else(|| format!("--frames {v}: must be an integer >= 1"))?;
+            }
+            "--measure" => {
+                let v = value("--measure")?;
+                measure = Some(
+                    v.parse::<u32>()
+                        .ok()
+                        .filter(|&n| n >= 1)
+                        .ok_or_else(|| format!("--measure {v}: must be an integer >= 1"))?,
+                );
             }
             "--size" => {
                 let v = value("--size")?;
@@ -70,6 +82,7 @@ fn parse(args: &[String]) -> Result<deforma_viewer::Options, String> {
         screenshot,
         frames,
         size,
+        measure,
         files: true,
     })
 }

@@ -56,6 +56,8 @@ pub struct PanelState {
     pub show_toml: bool,
     /// Whether the camera follows the beach ball.
     pub follow: bool,
+    /// How the goal net is drawn.
+    pub net_style: crate::draw::NetStyle,
 }
 
 fn slider(
@@ -166,6 +168,19 @@ pub fn controls(ui: &mut egui::Ui, st: &mut PanelState, kind: SceneKind, a: &mut
     });
     if kind == SceneKind::Sea {
         ui.checkbox(&mut st.follow, "camera follows the ball");
+    }
+    if kind == SceneKind::Goal {
+        use crate::draw::{NetStyle, AUTO_SURFACE_SPRINGS};
+        ui.horizontal(|ui| {
+            ui.label("draw the net as");
+            ui.radio_value(&mut st.net_style, NetStyle::Auto, "auto")
+                .on_hover_text(format!(
+                    "springs up to {AUTO_SURFACE_SPRINGS} live springs, the surface above"
+                ));
+            ui.radio_value(&mut st.net_style, NetStyle::Springs, "springs");
+            ui.radio_value(&mut st.net_style, NetStyle::Surface, "surface")
+                .on_hover_text("the cells between whole structural springs; tears open holes");
+        });
     }
     ui.add(
         egui::Slider::new(&mut st.speed, 0.01..=2.0)

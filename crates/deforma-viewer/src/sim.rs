@@ -250,7 +250,10 @@ impl Default for Pacer {
     fn default() -> Self {
         Pacer {
             speed: 1.0,
-            budget_ms: 30.0,
+            // Stepping takes at most about half a 60 Hz frame; a net too big for real time
+            // runs slower than real time (the panel shows by how much) and the window stays
+            // at its frame rate.
+            budget_ms: 8.0,
             owed: 0.0,
         }
     }
