@@ -28,6 +28,10 @@ pub struct ViewArgs {
     /// Frames to draw before the screenshot (each 1/60 s of simulated time).
     #[arg(long, requires = "screenshot")]
     pub frames: Option<u32>,
+    /// Draw N frames at the wall clock (after 30 warm-up frames), print the frame rate, the
+    /// frame times and how fast the simulation kept up as one JSON line, and exit.
+    #[arg(long, value_name = "N", conflicts_with = "screenshot", value_parser = clap::value_parser!(u32).range(1..))]
+    pub measure: Option<u32>,
 }
 
 /// Where the viewer binary is: `$DEFORMA_VIEWER`, else next to this executable, else on PATH.
@@ -84,6 +88,9 @@ pub fn view(args: &ViewArgs) -> Result<(), Failure> {
     }
     if let Some(n) = args.frames {
         cmd.arg("--frames").arg(n.to_string());
+    }
+    if let Some(n) = args.measure {
+        cmd.arg("--measure").arg(n.to_string());
     }
     #[cfg(unix)]
     {
