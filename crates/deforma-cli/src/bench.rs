@@ -42,6 +42,17 @@ pub struct BenchArgs {
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Time the sea instead: the `rough-sea` scene's update for each map resolution and wave
+    /// count (`--resolutions`, `--waves`); `--set` then applies to that scene.
+    #[arg(long, conflicts_with_all = ["layouts", "particles"])]
+    pub sea: bool,
+    /// With --sea: comma-separated map resolutions (nodes along each side; default
+    /// 256,512,1024).
+    #[arg(long, value_name = "N1,N2,...", requires = "sea")]
+    pub resolutions: Option<String>,
+    /// With --sea: comma-separated wave counts (default 1,4,16).
+    #[arg(long, value_name = "K1,K2,...", requires = "sea")]
+    pub waves: Option<String>,
 }
 
 /// The report's sizes and its two tables, in the order of [`Layout::ALL`].
@@ -202,7 +213,7 @@ fn parse_layouts(text: &str) -> Result<Vec<Layout>, Failure> {
         .collect()
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
+pub(crate) fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     let n = v.len();
     if n % 2 == 1 {
@@ -294,14 +305,26 @@ fn growth(cells: &[Cell]) -> Option<f64> {
 
 /// `deforma bench`.
 pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
-    let layouts = parse_layouts(&args.layouts)?;
-    let sizes = parse_sizes(args.particles.as_deref())?;
     if args.samples == 0 {
         return Err(Failure::Input("--samples 0: must be at least 1".into()));
     }
     if args.steps == Some(0) {
         return Err(Failure::Input("--steps 0: must be at least 1".into()));
     }
+    if args.sea {
+        let result = in_pool(args.threads, || crate::bench_sea::bench_sea(args))?;
+        if args.json {
+            println!(
+                "{}",
+                serde_json::to_string(&result).expect("bench serialises")
+            );
+        } else {
+            print!("{}", crate::bench_sea::tables(&result));
+        }
+        return Ok(());
+    }
+    let layouts = parse_layouts(&args.layouts)?;
+    let sizes = parse_sizes(args.particles.as_deref())?;
     let base = load_scene("goal", &args.set)?;
     let go = || -> Result<BenchResult, Failure> {
         let mut cells = Vec::new();
@@ -337,17 +360,7 @@ pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
             cells,
         })
     };
-    let result = match args.threads {
-        Some(0) => return Err(Failure::Input("--threads 0: must be at least 1".into())),
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .map_err(|e| {
-                Failure::Runtime(format!("--threads {n}: cannot build the thread pool: {e}"))
-            })?
-            .install(go)?,
-        None => go()?,
-    };
+    let result = in_pool(args.threads, go)?;
     if args.json {
         println!(
             "{}",
@@ -357,6 +370,24 @@ pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
         print!("{}", tables(&result, &layouts, &sizes));
     }
     Ok(())
+}
+
+/// Runs `go` on a rayon pool of `threads` threads (default: the global pool, every core).
+fn in_pool<T: Send>(
+    threads: Option<usize>,
+    go: impl FnOnce() -> Result<T, Failure> + Send,
+) -> Result<T, Failure> {
+    match threads {
+        Some(0) => Err(Failure::Input("--threads 0: must be at least 1".into())),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| {
+                Failure::Runtime(format!("--threads {n}: cannot build the thread pool: {e}"))
+            })?
+            .install(go),
+        None => go(),
+    }
 }
 
 fn tables(r: &BenchResult, layouts: &[Layout], sizes: &[(usize, usize)]) -> String {

@@ -1,6 +1,7 @@
 //! `deforma`: run, inspect, study, benchmark and export the deforma simulations.
 
 mod bench;
+mod bench_sea;
 mod gltf;
 mod obj;
 mod output;

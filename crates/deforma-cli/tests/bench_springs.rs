@@ -137,3 +137,53 @@ fn bench_bad_flags_exit_2() {
         assert!(err.contains(says), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn bench_sea_times_every_resolution_and_wave_count() {
+    let out = deforma(&[
+        "bench",
+        "--sea",
+        "--resolutions",
+        "16,24",
+        "--waves",
+        "1,3",
+        "--steps",
+        "2",
+        "--samples",
+        "1",
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let cells = j["cells"].as_array().unwrap();
+    let got: Vec<(u64, u64)> = cells
+        .iter()
+        .map(|c| (c["resolution"].as_u64().unwrap(), c["waves"].as_u64().unwrap()))
+        .collect();
+    assert_eq!(got, [(16, 1), (16, 3), (24, 1), (24, 3)]);
+    for c in cells {
+        let t = c["time_per_update_s"].as_f64().unwrap();
+        assert!(t > 0.0 && t.is_finite());
+        let per = c["ns_per_node_wave"].as_f64().unwrap();
+        let n = c["resolution"].as_f64().unwrap();
+        let w = c["waves"].as_f64().unwrap();
+        assert!((per - t * 1e9 / (n * n * w)).abs() <= 1e-9 * per);
+    }
+}
+
+#[test]
+fn bench_sea_bad_flags_exit_2() {
+    for (args, says) in [
+        (vec!["bench", "--sea", "--resolutions", "0"], "2..=4096"),
+        (vec!["bench", "--sea", "--waves", "1,x"], "`x`"),
+        (vec!["bench", "--sea", "--waves", "65"], "1..=64"),
+        (vec!["bench", "--resolutions", "64"], "--sea"),
+        (vec!["bench", "--sea", "--layouts", "shear"], "cannot be used"),
+        (vec!["bench", "--sea", "--set", "sea.kind=bogus"], "bogus"),
+    ] {
+        let out = deforma(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+}

@@ -1,0 +1,172 @@
+//! `deforma bench --sea`: the sea's cost. For each map resolution and wave count it times
+//! [`SeaSim::step`] on the built-in `rough-sea` scene (the height map displaced by the
+//! preset's Gerstner waves, its normals, and the beach ball) and prints updates per second.
+
+use std::fmt::Write as _;
+use std::time::Instant;
+
+use deforma::waves::SeaSim;
+use serde::Serialize;
+
+use crate::bench::{median, BenchArgs};
+use crate::{load_scene, Failure};
+
+/// What exactly is timed.
+pub const TIMED: &str = "SeaSim::step() on the built-in scene `rough-sea` (Gerstner preset, \
+the beach ball riding it) with sea.resolution and sea.count swapped in: every node's displaced \
+position and analytic normal, in place, and the ball; after one warm-up sample, the median over \
+samples of (sample time / steps)";
+
+const DEFAULT_RESOLUTIONS: [usize; 3] = [256, 512, 1024];
+const DEFAULT_WAVES: [usize; 3] = [1, 4, 16];
+/// The largest resolution accepted (a 4096 × 4096 map is 16.8 M nodes, about 800 MB).
+const MAX_RESOLUTION: usize = 4096;
+
+/// One (resolution, waves) cell.
+#[derive(Debug, Clone, Serialize)]
+pub struct SeaCell {
+    /// Nodes along each side.
+    pub resolution: usize,
+    /// Waves summed at each node.
+    pub waves: usize,
+    /// Median wall time of one update, s.
+    pub time_per_update_s: f64,
+    /// Fastest sample's time of one update, s.
+    pub min_time_per_update_s: f64,
+    /// Updates per second (1 / the median).
+    pub updates_per_s: f64,
+    /// Nanoseconds per node and wave.
+    pub ns_per_node_wave: f64,
+    /// Steps per sample.
+    pub steps_per_sample: u64,
+}
+
+/// The whole result (the JSON of `--sea --json`).
+#[derive(Debug, Clone, Serialize)]
+pub struct SeaResult {
+    /// What is timed.
+    pub timed: &'static str,
+    /// Threads of the pool that ran it.
+    pub threads: usize,
+    /// The cells, resolutions outer.
+    pub cells: Vec<SeaCell>,
+}
+
+fn parse_list(
+    text: Option<&str>,
+    default: &[usize],
+    flag: &str,
+    lo: usize,
+    hi: usize,
+) -> Result<Vec<usize>, Failure> {
+    let Some(text) = text else {
+        return Ok(default.to_vec());
+    };
+    text.split(',')
+        .map(|t| {
+            t.trim()
+                .parse::<usize>()
+                .ok()
+                .filter(|v| (lo..=hi).contains(v))
+                .ok_or_else(|| {
+                    Failure::Input(format!(
+                        "{flag} {text}: `{t}` must be an integer in {lo}..={hi}"
+                    ))
+                })
+        })
+        .collect()
+}
+
+fn time_cell(res: usize, waves: usize, args: &BenchArgs) -> Result<SeaCell, Failure> {
+    let mut set = args.set.clone();
+    set.push(format!("sea.resolution=[{res},{res}]"));
+    set.push(format!("sea.count={waves}"));
+    let scene = load_scene("rough-sea", &set)?;
+    let mut sim = SeaSim::new(&scene)?;
+    let work = res * res * waves;
+    let steps = args
+        .steps
+        .unwrap_or_else(|| (20_000_000 / work.max(1)).clamp(2, 1000) as u64);
+    let mut run = |k: u64| -> Result<f64, Failure> {
+        let t = Instant::now();
+        sim.run(k)?;
+        Ok(t.elapsed().as_secs_f64() / k as f64)
+    };
+    run(steps)?; // warm-up
+    let mut times = Vec::with_capacity(args.samples);
+    for _ in 0..args.samples {
+        times.push(run(steps)?);
+    }
+    let min = times.iter().copied().fold(f64::INFINITY, f64::min);
+    let t = median(times);
+    Ok(SeaCell {
+        resolution: res,
+        waves,
+        time_per_update_s: t,
+        min_time_per_update_s: min,
+        updates_per_s: 1.0 / t,
+        ns_per_node_wave: t * 1e9 / work as f64,
+        steps_per_sample: steps,
+    })
+}
+
+/// Runs the sea benchmark (on the caller's thread pool) and prints it.
+pub fn bench_sea(args: &BenchArgs) -> Result<SeaResult, Failure> {
+    let res = parse_list(
+        args.resolutions.as_deref(),
+        &DEFAULT_RESOLUTIONS,
+        "--resolutions",
+        2,
+        MAX_RESOLUTION,
+    )?;
+    let waves = parse_list(args.waves.as_deref(), &DEFAULT_WAVES, "--waves", 1, 64)?;
+    let mut cells = Vec::new();
+    for &r in &res {
+        for &w in &waves {
+            cells.push(time_cell(r, w, args)?);
+        }
+    }
+    Ok(SeaResult {
+        timed: TIMED,
+        threads: rayon::current_num_threads(),
+        cells,
+    })
+}
+
+/// The tables of `deforma bench --sea`.
+pub fn tables(r: &SeaResult) -> String {
+    let mut res: Vec<usize> = r.cells.iter().map(|c| c.resolution).collect();
+    res.dedup();
+    let mut waves: Vec<usize> = r.cells.iter().map(|c| c.waves).collect();
+    waves.sort_unstable();
+    waves.dedup();
+    let mut s = String::new();
+    let _ = writeln!(s, "timed: {}", r.timed);
+    let _ = writeln!(s, "threads: {}", r.threads);
+    let table = |s: &mut String, title: &str, f: &dyn Fn(&SeaCell) -> String| {
+        let _ = writeln!(s, "\n{title}");
+        let _ = write!(s, "{:<18}", "resolution \\ waves");
+        for w in &waves {
+            let _ = write!(s, "{w:>12}");
+        }
+        let _ = writeln!(s);
+        for &n in &res {
+            let _ = write!(s, "{:<18}", format!("{n} x {n}"));
+            for &w in &waves {
+                let c = r.cells.iter().find(|c| c.resolution == n && c.waves == w);
+                let _ = write!(s, "{:>12}", c.map(f).unwrap_or_default());
+            }
+            let _ = writeln!(s);
+        }
+    };
+    table(&mut s, "UPDATES PER SECOND", &|c| {
+        format!("{:.1}", c.updates_per_s)
+    });
+    table(&mut s, "MILLISECONDS PER UPDATE", &|c| {
+        format!("{:.3}", c.time_per_update_s * 1e3)
+    });
+    table(&mut s, "NANOSECONDS PER NODE AND WAVE", &|c| {
+        format!("{:.2}", c.ns_per_node_wave)
+    });
+    s
+}
