@@ -63,3 +63,25 @@ fn one_thread_or_many_is_bit_identical() {
     let b = four.install(|| run(&o, 150));
     assert!(a == b, "results differ between 1 and 4 threads");
 }
+
+#[test]
+fn a_wide_short_net_splits_and_agrees_across_threads() {
+    // 9000 × 3: past the parallel threshold with fewer rows than the smallest band.
+    let o = [
+        "net.nodes=[9000,3]",
+        "net.spacing=[1,1]",
+        "net.layout=structural-shear-bend",
+        "net.pinned=top",
+    ];
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let four = rayon::ThreadPoolBuilder::new()
+        .num_threads(4)
+        .build()
+        .unwrap();
+    let a = one.install(|| run(&o, 20));
+    let b = four.install(|| run(&o, 20));
+    assert!(a == b, "results differ between 1 and 4 threads");
+}

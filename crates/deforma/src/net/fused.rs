@@ -108,7 +108,7 @@ impl FusedScratch {
             // The cut changes no result: every particle's force is summed in the same order
             // whatever the cut, and the sums are kept per row.
             let per_thread = (ny / (32 * threads)).clamp(1, 4);
-            ny.div_ceil(per_thread * threads).clamp(4, ny)
+            ny.div_ceil(per_thread * threads).max(4).min(ny)
         };
         if self.row_sums.len() != ny {
             self.row_sums = vec![[0.0; 7]; ny];
