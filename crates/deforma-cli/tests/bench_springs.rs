@@ -153,12 +153,21 @@ fn bench_sea_times_every_resolution_and_wave_count() {
         "1",
         "--json",
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let cells = j["cells"].as_array().unwrap();
     let got: Vec<(u64, u64)> = cells
         .iter()
-        .map(|c| (c["resolution"].as_u64().unwrap(), c["waves"].as_u64().unwrap()))
+        .map(|c| {
+            (
+                c["resolution"].as_u64().unwrap(),
+                c["waves"].as_u64().unwrap(),
+            )
+        })
         .collect();
     assert_eq!(got, [(16, 1), (16, 3), (24, 1), (24, 3)]);
     for c in cells {
@@ -178,7 +187,10 @@ fn bench_sea_bad_flags_exit_2() {
         (vec!["bench", "--sea", "--waves", "1,x"], "`x`"),
         (vec!["bench", "--sea", "--waves", "65"], "1..=64"),
         (vec!["bench", "--resolutions", "64"], "--sea"),
-        (vec!["bench", "--sea", "--layouts", "shear"], "cannot be used"),
+        (
+            vec!["bench", "--sea", "--layouts", "shear"],
+            "cannot be used",
+        ),
         (vec!["bench", "--sea", "--set", "sea.kind=bogus"], "bogus"),
     ] {
         let out = deforma(&args);
