@@ -502,7 +502,7 @@ impl Net {
             }
         }
         let w = &inv_mass[p0..p0 + nx];
-        // The row's sums for the divergence watch, while the row is in registers: eight lanes
+        // The row's sums for the divergence watch, while the row is in cache: eight lanes
         // in a fixed order, so they vectorise and give the same bits whatever the thread count.
         // They also stand for the finite check: a NaN or an infinity in the row makes them
         // non-finite (v² ≥ 0 never cancels; so do |v| > 1e154 and an overflowing Σx, which
