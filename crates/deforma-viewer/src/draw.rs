@@ -311,28 +311,32 @@ pub fn surface_positions(g: &GoalSim) -> Vec<Vec3> {
     (0..g.net.len()).map(|p| p3(&g.state.x, p)).collect()
 }
 
-/// Node normals from central differences along the grid.
+/// Node normals from central differences along the grid (rows in parallel).
 pub fn surface_normals(g: &GoalSim) -> Vec<Vec3> {
+    use rayon::prelude::*;
     let (nx, ny) = (g.net.nx, g.net.ny);
     let x = &g.state.x;
-    let mut out = Vec::with_capacity(nx * ny);
-    for j in 0..ny {
-        for i in 0..nx {
+    let mut out = vec![vec3(0.0, 0.0, 1.0); nx * ny];
+    out.par_chunks_mut(nx).enumerate().for_each(|(j, row)| {
+        let (j0, j1) = (j.saturating_sub(1), (j + 1).min(ny - 1));
+        for (i, o) in row.iter_mut().enumerate() {
             let (i0, i1) = (i.saturating_sub(1), (i + 1).min(nx - 1));
-            let (j0, j1) = (j.saturating_sub(1), (j + 1).min(ny - 1));
             let du = p3(x, j * nx + i1) - p3(x, j * nx + i0);
             let dv = p3(x, j1 * nx + i) - p3(x, j0 * nx + i);
             let n = du.cross(dv);
             let m = n.magnitude();
-            out.push(if m > 0.0 { n / m } else { vec3(0.0, 0.0, 1.0) });
+            if m > 0.0 {
+                *o = n / m;
+            }
         }
-    }
+    });
     out
 }
 
 /// Node colours by load: the largest of the loads of the structural springs to the node's
-/// right and above it (as in [`spring_instances`]).
+/// right and above it (as in [`spring_instances`]; rows in parallel).
 pub fn surface_srgb(g: &GoalSim) -> Vec<Srgba> {
+    use rayon::prelude::*;
     let (nx, ny) = (g.net.nx, g.net.ny);
     let x = &g.state.x;
     let (k, brk) = (g.net.stiffness, g.net.break_force);
@@ -346,9 +350,9 @@ pub fn surface_srgb(g: &GoalSim) -> Vec<Srgba> {
             stretch / rest / 0.5
         }
     };
-    let mut out = Vec::with_capacity(nx * ny);
-    for j in 0..ny {
-        for i in 0..nx {
+    let mut out = vec![strain_colour(0.0); nx * ny];
+    out.par_chunks_mut(nx).enumerate().for_each(|(j, row)| {
+        for (i, o) in row.iter_mut().enumerate() {
             let p = j * nx + i;
             let mut m: Option<f64> = None;
             if i + 1 < nx {
@@ -358,9 +362,9 @@ pub fn surface_srgb(g: &GoalSim) -> Vec<Srgba> {
                 let l = load(p, p + nx, sy);
                 m = Some(m.map_or(l, |a| if l.abs() > a.abs() { l } else { a }));
             }
-            out.push(strain_colour(m.unwrap_or(0.0)));
+            *o = strain_colour(m.unwrap_or(0.0));
         }
-    }
+    });
     out
 }
 
