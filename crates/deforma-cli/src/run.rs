@@ -342,15 +342,19 @@ fn print_goal(scene: &Scene, sim: &GoalSim, s: &GoalSummary) {
         ),
         None => "never touched the net".to_string(),
     };
+    let v3 = |v: [f64; 3]| {
+        format!(
+            "({}, {}, {})",
+            fixed(v[0], 1),
+            fixed(v[1], 1),
+            fixed(v[2], 1)
+        )
+    };
     println!(
-        "ball: {} ({contact}); ends at ({:.1}, {:.1}, {:.1}) moving ({:.1}, {:.1}, {:.1})",
+        "ball: {} ({contact}); ends at {} moving {}",
         b.outcome.name(),
-        b.position[0],
-        b.position[1],
-        b.position[2],
-        b.velocity[0],
-        b.velocity[1],
-        b.velocity[2]
+        v3(b.position),
+        v3(b.velocity)
     );
     let rest = match n.rest_time {
         Some(t) => format!("at rest from {t:.3} s"),
@@ -443,5 +447,30 @@ mod tests {
     #[test]
     fn more_frames_than_steps_gives_every_step_once() {
         assert_eq!(frames(0.01, 1e12, 50), (0..=50).collect::<Vec<_>>());
+    }
+}
+
+/// `x` with `decimals` decimals, without the sign of a value that rounds to zero (a ball that
+/// drifted 1e-14 off the axis reads 0.0, not -0.0).
+pub fn fixed(x: f64, decimals: usize) -> String {
+    let s = format!("{x:.decimals$}");
+    match s.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => s,
+    }
+}
+
+#[cfg(test)]
+mod fixed_tests {
+    use super::fixed;
+
+    #[test]
+    fn values_that_round_to_zero_lose_their_sign() {
+        assert_eq!(fixed(-1.0e-16, 1), "0.0");
+        assert_eq!(fixed(-0.0, 2), "0.00");
+        assert_eq!(fixed(-0.05, 1), "-0.1");
+        assert_eq!(fixed(-548.52, 1), "-548.5");
+        assert_eq!(fixed(3.14159, 3), "3.142");
+        assert_eq!(fixed(f64::NAN, 1), "NaN");
     }
 }

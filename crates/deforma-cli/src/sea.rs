@@ -243,24 +243,26 @@ fn print_sea(scene: &Scene, sim: &SeaSim, s: &SeaSummary) {
         println!("  ... and {} more (see --json)", s.sea.waves.len() - 16);
     }
     match &s.ball {
-        Some(b) => println!(
-            "ball ({}, radius {}, mass {:.4}, centre {:.2} above its waterline): ends at ({:.2}, {:.2}, {:.2}) \
-             moving ({:.2}, {:.2}, {:.2}); max surface gap {:.3e}",
-            match b.mode {
-                deforma::scene::BallMode::Kinematic => "kinematic",
-                deforma::scene::BallMode::Buoyant => "buoyant",
-            },
-            b.radius,
-            b.mass,
-            b.float_offset,
-            b.position[0],
-            b.position[1],
-            b.position[2],
-            b.velocity[0],
-            b.velocity[1],
-            b.velocity[2],
-            b.max_surface_gap
-        ),
+        Some(b) => {
+            let v3 = |v: [f64; 3]| {
+                let f = |x| crate::run::fixed(x, 2);
+                format!("({}, {}, {})", f(v[0]), f(v[1]), f(v[2]))
+            };
+            println!(
+                "ball ({}, radius {}, mass {:.4}, centre {:.2} above its waterline): ends at {} \
+                 moving {}; max surface gap {:.3e}",
+                match b.mode {
+                    deforma::scene::BallMode::Kinematic => "kinematic",
+                    deforma::scene::BallMode::Buoyant => "buoyant",
+                },
+                b.radius,
+                b.mass,
+                b.float_offset,
+                v3(b.position),
+                v3(b.velocity),
+                b.max_surface_gap
+            )
+        }
         None => println!("no ball"),
     }
 }
