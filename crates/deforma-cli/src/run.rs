@@ -470,7 +470,7 @@ mod fixed_tests {
         assert_eq!(fixed(-0.0, 2), "0.00");
         assert_eq!(fixed(-0.05, 1), "-0.1");
         assert_eq!(fixed(-548.52, 1), "-548.5");
-        assert_eq!(fixed(2.71828, 3), "2.718");
+        assert_eq!(fixed(1.23456, 3), "1.235");
         assert_eq!(fixed(f64::NAN, 1), "NaN");
     }
 }
