@@ -144,12 +144,12 @@ pub struct BenchResult {
 
 /// A grid shape for a particle count, and whether it was asked for explicitly.
 fn shape_for(n: usize) -> (usize, usize) {
-    if n <= 10_000 && n % 15 == 0 && n / 15 >= 15 {
+    if n <= 10_000 && n.is_multiple_of(15) && n / 15 >= 15 {
         return (n / 15, 15);
     }
     let r = (n as f64).sqrt() as usize;
     for ny in (2..=r.max(2)).rev() {
-        if n % ny == 0 {
+        if n.is_multiple_of(ny) {
             let nx = n / ny;
             if nx <= 4 * ny {
                 return (nx, ny);

@@ -62,7 +62,7 @@ struct MovingMesh {
 impl MovingMesh {
     /// Whether the frame being offered is kept (every `stride`-th).
     fn keeps_next(&mut self) -> bool {
-        let keep = self.offered % self.stride == 0;
+        let keep = self.offered.is_multiple_of(self.stride);
         self.offered += 1;
         keep
     }
@@ -566,7 +566,7 @@ struct Builder {
 impl Builder {
     /// Appends bytes as a buffer view (4-byte aligned); returns its index.
     fn view(&mut self, bytes: &[u8], target: Option<u32>) -> usize {
-        while self.bin.len() % 4 != 0 {
+        while !self.bin.len().is_multiple_of(4) {
             self.bin.push(0);
         }
         let mut v = json!({"buffer": 0, "byteOffset": self.bin.len(), "byteLength": bytes.len()});
@@ -635,11 +635,11 @@ impl Builder {
 /// Packs a JSON document and a binary buffer as GLB.
 fn glb(root: &Value, bin: &[u8]) -> Vec<u8> {
     let mut json = serde_json::to_vec(root).expect("glTF JSON serialises");
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
     let mut bin = bin.to_vec();
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
     let total = 12 + 8 + json.len() + 8 + bin.len();

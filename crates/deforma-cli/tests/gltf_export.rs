@@ -321,7 +321,7 @@ fn validator_rejects_a_broken_file() {
     let mut glb = Glb::parse(&std::fs::read(&file).unwrap());
     glb.json["accessors"][0]["count"] = serde_json::json!(1_000_000);
     let mut json = serde_json::to_vec(&glb.json).unwrap();
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
     let total = 12 + 8 + json.len() + 8 + glb.bin.len();

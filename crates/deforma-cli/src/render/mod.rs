@@ -366,7 +366,7 @@ impl FrameSink {
                 stride,
                 shown_cs,
             } => {
-                if k % *stride == 0 {
+                if k.is_multiple_of(*stride) {
                     // Each kept frame lasts until the next kept one, rounded so that the total
                     // stays on the run's clock.
                     let end = ((k + *stride) as f64 / self.opts.fps * 100.0).round() as u64;
