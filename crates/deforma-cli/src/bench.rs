@@ -213,7 +213,28 @@ fn parse_layouts(text: &str) -> Result<Vec<Layout>, Failure> {
         .collect()
 }
 
-pub(crate) fn median(mut v: Vec<f64>) -> f64 {
+/// Times `go(steps)` once to warm up, then `samples` times: the median and the fastest time per
+/// step, s.
+pub(crate) fn sample(
+    steps: u64,
+    samples: usize,
+    mut go: impl FnMut(u64) -> Result<(), Failure>,
+) -> Result<(f64, f64), Failure> {
+    let mut run = |k: u64| -> Result<f64, Failure> {
+        let t = Instant::now();
+        go(k)?;
+        Ok(t.elapsed().as_secs_f64() / k as f64)
+    };
+    run(steps)?; // warm-up
+    let mut times = Vec::with_capacity(samples);
+    for _ in 0..samples {
+        times.push(run(steps)?);
+    }
+    let min = times.iter().copied().fold(f64::INFINITY, f64::min);
+    Ok((median(times), min))
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     let n = v.len();
     if n % 2 == 1 {
@@ -251,20 +272,12 @@ fn time_cell(
     let steps = args
         .steps
         .unwrap_or_else(|| (4_000_000 / springs.max(1)).clamp(2, 1000) as u64);
-    let mut run = |k: u64| -> Result<f64, Failure> {
-        let t = Instant::now();
+    let (t, min) = sample(steps, args.samples, |k| {
         for _ in 0..k {
             sim.step()?;
         }
-        Ok(t.elapsed().as_secs_f64() / k as f64)
-    };
-    run(steps)?; // warm-up
-    let mut times = Vec::with_capacity(args.samples);
-    for _ in 0..args.samples {
-        times.push(run(steps)?);
-    }
-    let min = times.iter().copied().fold(f64::INFINITY, f64::min);
-    let t = median(times);
+        Ok(())
+    })?;
     let particles = nx * ny;
     let li = Layout::ALL.iter().position(|&l| l == layout).unwrap_or(0);
     let ri = REPORT_SIZES.iter().position(|&s| s == particles);

@@ -3,12 +3,11 @@
 //! preset's Gerstner waves, its normals, and the beach ball) and prints updates per second.
 
 use std::fmt::Write as _;
-use std::time::Instant;
 
 use deforma::waves::SeaSim;
 use serde::Serialize;
 
-use crate::bench::{median, BenchArgs};
+use crate::bench::{sample, BenchArgs};
 use crate::{load_scene, Failure};
 
 /// What exactly is timed.
@@ -87,18 +86,7 @@ fn time_cell(res: usize, waves: usize, args: &BenchArgs) -> Result<SeaCell, Fail
     let steps = args
         .steps
         .unwrap_or_else(|| (20_000_000 / work.max(1)).clamp(2, 1000) as u64);
-    let mut run = |k: u64| -> Result<f64, Failure> {
-        let t = Instant::now();
-        sim.run(k)?;
-        Ok(t.elapsed().as_secs_f64() / k as f64)
-    };
-    run(steps)?; // warm-up
-    let mut times = Vec::with_capacity(args.samples);
-    for _ in 0..args.samples {
-        times.push(run(steps)?);
-    }
-    let min = times.iter().copied().fold(f64::INFINITY, f64::min);
-    let t = median(times);
+    let (t, min) = sample(steps, args.samples, |k| Ok(sim.run(k)?))?;
     Ok(SeaCell {
         resolution: res,
         waves,

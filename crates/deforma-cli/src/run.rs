@@ -342,19 +342,11 @@ fn print_goal(scene: &Scene, sim: &GoalSim, s: &GoalSummary) {
         ),
         None => "never touched the net".to_string(),
     };
-    let v3 = |v: [f64; 3]| {
-        format!(
-            "({}, {}, {})",
-            fixed(v[0], 1),
-            fixed(v[1], 1),
-            fixed(v[2], 1)
-        )
-    };
     println!(
         "ball: {} ({contact}); ends at {} moving {}",
         b.outcome.name(),
-        v3(b.position),
-        v3(b.velocity)
+        triple(b.position, 1),
+        triple(b.velocity, 1)
     );
     let rest = match n.rest_time {
         Some(t) => format!("at rest from {t:.3} s"),
@@ -458,6 +450,16 @@ pub fn fixed(x: f64, decimals: usize) -> String {
         Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
         _ => s,
     }
+}
+
+/// `(x, y, z)` with [`fixed`] coordinates.
+pub fn triple(v: [f64; 3], decimals: usize) -> String {
+    format!(
+        "({}, {}, {})",
+        fixed(v[0], decimals),
+        fixed(v[1], decimals),
+        fixed(v[2], decimals)
+    )
 }
 
 #[cfg(test)]

@@ -244,10 +244,7 @@ fn print_sea(scene: &Scene, sim: &SeaSim, s: &SeaSummary) {
     }
     match &s.ball {
         Some(b) => {
-            let v3 = |v: [f64; 3]| {
-                let f = |x| crate::run::fixed(x, 2);
-                format!("({}, {}, {})", f(v[0]), f(v[1]), f(v[2]))
-            };
+            use crate::run::triple;
             println!(
                 "ball ({}, radius {}, mass {:.4}, centre {:.2} above its waterline): ends at {} \
                  moving {}; max surface gap {:.3e}",
@@ -258,8 +255,8 @@ fn print_sea(scene: &Scene, sim: &SeaSim, s: &SeaSummary) {
                 b.radius,
                 b.mass,
                 b.float_offset,
-                v3(b.position),
-                v3(b.velocity),
+                triple(b.position, 2),
+                triple(b.velocity, 2),
                 b.max_surface_gap
             )
         }

@@ -71,21 +71,25 @@ fn p3(x: &deforma::Vec3s, p: usize) -> Vec3 {
     vec3(x[0][p] as f32, x[1][p] as f32, x[2][p] as f32)
 }
 
+/// A spring's load for its colour: elastic tension over the break force, or for an
+/// unbreakable net the strain over 0.5 (see [`strain_colour`]).
+fn spring_load(net: &deforma::net::Net, length: f64, rest: f64) -> f64 {
+    let stretch = length - rest;
+    if net.break_force.is_finite() {
+        net.stiffness * stretch / net.break_force
+    } else {
+        stretch / rest / 0.5
+    }
+}
+
 /// The instances of the live springs of a goal simulation: one cylinder each, coloured by load.
 pub fn spring_instances(g: &GoalSim) -> Instances {
     let x = &g.state.x;
-    let (k, brk) = (g.net.stiffness, g.net.break_force);
     let mut transformations = Vec::with_capacity(g.net.live_springs());
     let mut colors = Vec::with_capacity(transformations.capacity());
     g.net.for_each_spring(|a, b, fam| {
         let (pa, pb) = (p3(x, a), p3(x, b));
-        let l = (pb - pa).magnitude() as f64;
-        let stretch = l - fam.rest_length;
-        let load = if brk.is_finite() {
-            k * stretch / brk
-        } else {
-            stretch / fam.rest_length / 0.5
-        };
+        let load = spring_load(&g.net, (pb - pa).magnitude() as f64, fam.rest_length);
         transformations.push(segment(pa, pb, SPRING_RADIUS));
         colors.push(strain_colour(load));
     });
@@ -270,13 +274,16 @@ impl NetStyle {
     }
 }
 
-/// Whether the structural spring between nodes a = (i, j) and b = a + (di, dj) is whole; true
-/// when the layout has no structural springs along that axis (the cell is then always drawn).
-fn edge_whole(net: &deforma::net::Net, i: usize, j: usize, di: usize, dj: usize) -> bool {
-    use deforma::net::SpringKind;
-    let fam = net.families.iter().find(|f| {
-        f.kind == SpringKind::Structural && f.di.unsigned_abs() == di && f.dj.unsigned_abs() == dj
-    });
+/// Whether the structural spring of family `fam` (offset (di, dj) up to sign) from node
+/// (i, j) to (i + di, j + dj) is whole; true when the layout has no such family (the cell is
+/// then always drawn).
+fn edge_whole(
+    fam: Option<&deforma::net::SpringFamily>,
+    i: usize,
+    j: usize,
+    di: usize,
+    dj: usize,
+) -> bool {
     match fam {
         None => true,
         // The family is stored from one end; its bit sits at that end.
@@ -288,17 +295,26 @@ fn edge_whole(net: &deforma::net::Net, i: usize, j: usize, di: usize, dj: usize)
 /// The surface's triangles: two per grid cell, each kept while its two structural edges
 /// along the grid are whole (so tears open holes).
 pub fn surface_indices(net: &deforma::net::Net) -> Vec<u32> {
+    use deforma::net::SpringKind;
+    let structural = |di: usize, dj: usize| {
+        net.families.iter().find(|f| {
+            f.kind == SpringKind::Structural
+                && f.di.unsigned_abs() == di
+                && f.dj.unsigned_abs() == dj
+        })
+    };
+    let (h, v) = (structural(1, 0), structural(0, 1));
     let (nx, ny) = (net.nx, net.ny);
     let id = |i: usize, j: usize| (j * nx + i) as u32;
     let mut out = Vec::with_capacity(6 * nx.saturating_sub(1) * ny.saturating_sub(1));
     for j in 0..ny.saturating_sub(1) {
         for i in 0..nx.saturating_sub(1) {
             // (i, j) (i+1, j) (i+1, j+1): the bottom edge and the right edge.
-            if edge_whole(net, i, j, 1, 0) && edge_whole(net, i + 1, j, 0, 1) {
+            if edge_whole(h, i, j, 1, 0) && edge_whole(v, i + 1, j, 0, 1) {
                 out.extend([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
             }
             // (i, j) (i+1, j+1) (i, j+1): the left edge and the top edge.
-            if edge_whole(net, i, j, 0, 1) && edge_whole(net, i, j + 1, 1, 0) {
+            if edge_whole(v, i, j, 0, 1) && edge_whole(h, i, j + 1, 1, 0) {
                 out.extend([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
             }
         }
@@ -339,16 +355,9 @@ pub fn surface_srgb(g: &GoalSim) -> Vec<Srgba> {
     use rayon::prelude::*;
     let (nx, ny) = (g.net.nx, g.net.ny);
     let x = &g.state.x;
-    let (k, brk) = (g.net.stiffness, g.net.break_force);
     let (sx, sy) = (g.net.spacing[0], g.net.spacing[1]);
     let load = |a: usize, b: usize, rest: f64| {
-        let l = (p3(x, b) - p3(x, a)).magnitude() as f64;
-        let stretch = l - rest;
-        if brk.is_finite() {
-            k * stretch / brk
-        } else {
-            stretch / rest / 0.5
-        }
+        spring_load(&g.net, (p3(x, b) - p3(x, a)).magnitude() as f64, rest)
     };
     let mut out = vec![strain_colour(0.0); nx * ny];
     out.par_chunks_mut(nx).enumerate().for_each(|(j, row)| {

@@ -27,6 +27,19 @@ fn run(overrides: &[&str], steps: u64) -> Vec<u64> {
     b
 }
 
+/// Runs the scene on a pool of 1 thread and one of 4 and asserts the same bits.
+fn assert_same_with_1_and_4_threads(overrides: &[&str], steps: u64) {
+    let pool = |n| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
+    };
+    let a = pool(1).install(|| run(overrides, steps));
+    let b = pool(4).install(|| run(overrides, steps));
+    assert!(a == b, "results differ between 1 and 4 threads");
+}
+
 #[test]
 fn twice_is_bit_identical() {
     for integ in ["symplectic-euler", "explicit-euler", "rk4"] {
@@ -51,17 +64,7 @@ fn one_thread_or_many_is_bit_identical() {
         "contact.activation_distance=31",
         "contact.rest_length=31",
     ];
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap();
-    let four = rayon::ThreadPoolBuilder::new()
-        .num_threads(4)
-        .build()
-        .unwrap();
-    let a = one.install(|| run(&o, 150));
-    let b = four.install(|| run(&o, 150));
-    assert!(a == b, "results differ between 1 and 4 threads");
+    assert_same_with_1_and_4_threads(&o, 150);
 }
 
 #[test]
@@ -73,15 +76,5 @@ fn a_wide_short_net_splits_and_agrees_across_threads() {
         "net.layout=structural-shear-bend",
         "net.pinned=top",
     ];
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap();
-    let four = rayon::ThreadPoolBuilder::new()
-        .num_threads(4)
-        .build()
-        .unwrap();
-    let a = one.install(|| run(&o, 20));
-    let b = four.install(|| run(&o, 20));
-    assert!(a == b, "results differ between 1 and 4 threads");
+    assert_same_with_1_and_4_threads(&o, 20);
 }

@@ -598,6 +598,20 @@ struct SpringRow<'a> {
     limit: f64,
 }
 
+impl SpringRow<'_> {
+    /// The l² above which a spring's elastic tension may exceed the limit:
+    /// k (l − L) > limit ⇔ l² > (L + limit/k)² (for k > 0), a little loose so rounding never
+    /// hides a spring that the exact check would break.
+    fn tension_limit2(&self) -> f64 {
+        let lim = self.rest + self.limit / self.k;
+        if self.k > 0.0 && lim.is_finite() {
+            lim * lim * (1.0 - 1e-9)
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
 /// Where the force of spring t goes.
 trait Sink {
     fn put(&mut self, t: usize, f: [f64; 3]);
@@ -687,14 +701,7 @@ fn spring_row<const MASKED: bool, const AXIAL: bool, S: Sink>(a: &SpringRow, mut
     let (vxq, vyq, vzq) = (&a.vq[0][..len], &a.vq[1][..len], &a.vq[2][..len]);
     let mask = a.mask;
     let (k, kd, rest) = (a.k, a.kd, a.rest);
-    // k (l − L) > limit ⇔ l² > (L + limit/k)² (for k > 0): a test on l², a little loose so
-    // rounding never hides a spring that the exact check would break.
-    let lim = rest + a.limit / k;
-    let lim2 = if k > 0.0 && lim.is_finite() {
-        lim * lim * (1.0 - 1e-9)
-    } else {
-        f64::INFINITY
-    };
+    let lim2 = a.tension_limit2();
     let k_rest = k * rest;
     let mut over = false;
     for t in 0..len {
@@ -842,13 +849,7 @@ mod avx512 {
     #[target_feature(enable = "avx512f")]
     fn lanes<S: Wide>(a: &SpringRow, sink: &mut S, full: usize) -> bool {
         let (k, kd, rest) = (a.k, a.kd, a.rest);
-        // The tension test on l², as in the portable loop.
-        let lim = rest + a.limit / k;
-        let lim2 = if k > 0.0 && lim.is_finite() {
-            lim * lim * (1.0 - 1e-9)
-        } else {
-            f64::INFINITY
-        };
+        let lim2 = a.tension_limit2();
         let (vk, vkd, vnkr) = (
             _mm512_set1_pd(k),
             _mm512_set1_pd(kd),
