@@ -144,11 +144,12 @@ pub fn validate(file: &Path) -> Option<(bool, String)> {
         .output()
         .map(|o| o.status.success())
         .unwrap_or(false);
-    if !installed || !node {
-        eprintln!(
-            "NOTICE: skipping the glTF-Validator check: {} (run `npm ci --prefix .ci`, as .ci/run does)",
-            if node { "gltf-validator is not installed in .ci/node_modules" } else { "node is not installed" }
-        );
+    if !common::need(node, "node (the glTF-Validator runs on it)")
+        || !common::need(
+            installed,
+            "the npm package gltf-validator in .ci/node_modules (npm ci --prefix .ci)",
+        )
+    {
         return None;
     }
     let out = Command::new("node")
@@ -167,7 +168,18 @@ pub fn validate(file: &Path) -> Option<(bool, String)> {
 #[test]
 fn goal_glb_passes_the_validator_and_matches_the_run() {
     // 0.5 s at 30 frames/s: frame k at step round(k / (30 · 0.001)), k = 0..=15.
-    let dir = export("gltf-goal", &["goal", "--duration", "0.5", "--fps", "30"]);
+    let dir = export(
+        "gltf-goal",
+        &[
+            "goal",
+            "--duration",
+            "0.5",
+            "--fps",
+            "30",
+            "--gltf-net",
+            "lines",
+        ],
+    );
     let file = dir.join("scene.glb");
     if let Some((ok, report)) = validate(&file) {
         assert!(ok, "glTF-Validator found errors:\n{report}");
@@ -200,8 +212,8 @@ fn goal_glb_passes_the_validator_and_matches_the_run() {
         "springs break within 0.5 s"
     );
 
-    // The net: a LINES mesh with two vertices per start spring, one morph target per frame
-    // after the first.
+    // The net (--gltf-net lines): a LINES mesh with two vertices per start spring, one morph
+    // target per frame after the first.
     let (net_node, node) = glb.node("net");
     let mesh = &glb.json["meshes"][node["mesh"].as_u64().unwrap() as usize];
     let prim = &mesh["primitives"][0];
@@ -439,8 +451,12 @@ fn three_js_loads_and_plays_the_goal_glb() {
         .output()
         .map(|o| o.status.success())
         .unwrap_or(false);
-    if !installed || !node {
-        eprintln!("NOTICE: skipping the three.js load check: node or .ci/node_modules/three is missing (npm ci --prefix .ci)");
+    if !common::need(node, "node (three.js runs on it)")
+        || !common::need(
+            installed,
+            "the npm package three in .ci/node_modules (npm ci --prefix .ci)",
+        )
+    {
         return;
     }
     let dir = export(
@@ -478,8 +494,9 @@ fn three_js_loads_and_plays_the_goal_glb() {
         .iter()
         .find(|o| o["name"] == "net")
         .expect("a net object");
-    assert_eq!(net["type"], "LineSegments");
-    assert_eq!(net["vertices"], 2 * 760);
+    // The default --gltf-net tubes: a mesh of six vertices a spring, with its morphs.
+    assert_eq!(net["type"], "Mesh");
+    assert_eq!(net["vertices"], 6 * 760);
     assert_eq!(net["morphTargets"], 15);
     assert!(objects
         .iter()
@@ -566,4 +583,189 @@ fn sea_shapes_are_thinned_to_30_per_second() {
         assert!(ok, "{report}");
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The springs of the start in the exporter's order (families, then rows, then columns):
+/// (family, i, j, particle a, particle b).
+fn spring_ends(sim: &GoalSim) -> Vec<(usize, usize, usize, usize, usize)> {
+    let net = sim.net();
+    let mut ends = Vec::new();
+    for (f, fam) in net.families.iter().enumerate() {
+        for j in 0..net.ny {
+            for i in 0..net.nx {
+                if fam.is_alive(i, j) {
+                    let b =
+                        (j as isize + fam.dj) as usize * net.nx + (i as isize + fam.di) as usize;
+                    ends.push((f, i, j, j * net.nx + i, b));
+                }
+            }
+        }
+    }
+    ends
+}
+
+#[test]
+fn goal_glb_draws_each_spring_as_a_tube_coloured_by_its_load() {
+    // The default --gltf-net tubes, with a radius given: 0.5 s at 30 frames/s as above.
+    let radius = 3.0;
+    let dir = export(
+        "gltf-tubes",
+        &[
+            "goal",
+            "--duration",
+            "0.5",
+            "--fps",
+            "30",
+            "--gltf-tube-radius",
+            "3",
+        ],
+    );
+    let file = dir.join("scene.glb");
+    if let Some((ok, report)) = validate(&file) {
+        assert!(ok, "glTF-Validator found errors:\n{report}");
+        assert!(
+            report.contains("0 errors, 0 warnings, 0 infos, 0 hints"),
+            "{report}"
+        );
+    }
+    let glb = Glb::parse(&std::fs::read(&file).unwrap());
+    let frames = 16;
+    let scene = Scene::builtin("goal").unwrap();
+    let mut sim = GoalSim::new(&scene).unwrap();
+    let ends = spring_ends(&sim);
+    let (_, node) = glb.node("net");
+    let prim = &glb.json["meshes"][node["mesh"].as_u64().unwrap() as usize]["primitives"][0];
+    assert_eq!(prim["mode"], 4, "TRIANGLES");
+    let base = glb.floats(prim["attributes"]["POSITION"].as_u64().unwrap() as usize);
+    let base_c = glb.floats(prim["attributes"]["COLOR_0"].as_u64().unwrap() as usize);
+    assert_eq!(base.len(), 6 * ends.len() * 3, "six vertices a spring");
+    assert_eq!(base_c.len(), base.len(), "a colour a vertex");
+    let targets = prim["targets"].as_array().unwrap();
+    assert_eq!(targets.len(), frames - 1);
+    let law = sim.net().law();
+    let (mut loaded, mut collapsed) = (0, 0);
+    for k in 0..frames {
+        let step = (k as f64 / (30.0 * 0.001)).round() as u64;
+        while sim.steps() < step {
+            sim.step().unwrap();
+        }
+        let (dp, dc) = if k == 0 {
+            (vec![0.0; base.len()], vec![0.0; base.len()])
+        } else {
+            let t = &targets[k - 1];
+            (
+                glb.floats(t["POSITION"].as_u64().unwrap() as usize),
+                glb.floats(t["COLOR_0"].as_u64().unwrap() as usize),
+            )
+        };
+        let vert = |s: usize, v: usize| -> [f64; 3] {
+            let o = (6 * s + v) * 3;
+            [0, 1, 2].map(|ax| (base[o + ax] + dp[o + ax]) as f64)
+        };
+        for (s, &(f, i, j, a, b)) in ends.iter().enumerate() {
+            let fam = &sim.net().families[f];
+            let (pa, pb) = (sim.state().position(a), sim.state().position(b));
+            if !fam.is_alive(i, j) {
+                // A torn spring's six vertices are all at its first particle: nothing drawn.
+                for v in 0..6 {
+                    let p = vert(s, v);
+                    assert!((0..3).all(|ax| (p[ax] - pa[ax]).abs() < 1e-3));
+                }
+                if k + 1 == frames {
+                    collapsed += 1;
+                }
+                continue;
+            }
+            let d = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]];
+            let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            for (end, centre) in [(0, pa), (3, pb)] {
+                // The ring's centre is the particle, each vertex `radius` from it, across the
+                // spring.
+                let ring: Vec<[f64; 3]> = (0..3).map(|v| vert(s, end + v)).collect();
+                for ax in 0..3 {
+                    let c = ring.iter().map(|p| p[ax]).sum::<f64>() / 3.0;
+                    assert!(
+                        (c - centre[ax]).abs() < 2e-3,
+                        "frame {k} spring {s}: ring centre {c} vs {}",
+                        centre[ax]
+                    );
+                }
+                for p in &ring {
+                    let r = [p[0] - centre[0], p[1] - centre[1], p[2] - centre[2]];
+                    let rr = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
+                    assert!((rr - radius).abs() < 2e-3, "radius {rr}");
+                    let along = (r[0] * d[0] + r[1] * d[1] + r[2] * d[2]) / l;
+                    assert!(along.abs() < 2e-3, "the ring is across the spring");
+                }
+            }
+            // Its colour is the pictures' colour of its load.
+            let load = law.load(l, fam.rest_length, sim.net().break_force);
+            let rest_colour = [0.80f64, 0.87, 0.95];
+            let o = 6 * s * 3;
+            let c = [0, 1, 2].map(|ax| (base_c[o + ax] + dc[o + ax]) as f64);
+            if load > 0.25 {
+                loaded += 1;
+                assert!(
+                    (c[2] - rest_colour[2]).abs() > 0.1,
+                    "frame {k} spring {s} at load {load:.2} keeps the rest colour {c:?}"
+                );
+            } else if load <= 0.0 {
+                for ax in 0..3 {
+                    assert!((c[ax] - rest_colour[ax]).abs() < 1e-5, "slack: rest colour");
+                }
+            }
+        }
+    }
+    assert!(
+        loaded > 0,
+        "some springs carry a quarter of the break force"
+    );
+    assert_eq!(collapsed, sim.broken(), "every torn spring collapses");
+    // A sun (KHR_lights_punctual) and the pictures' camera, both named.
+    assert_eq!(glb.json["extensionsUsed"][0], "KHR_lights_punctual");
+    let lights = &glb.json["extensions"]["KHR_lights_punctual"]["lights"];
+    assert_eq!(lights[0]["type"], "directional");
+    let (_, sun) = glb.node("sun");
+    assert_eq!(sun["extensions"]["KHR_lights_punctual"]["light"], 0);
+    let (_, view) = glb.node("view");
+    assert_eq!(view["camera"], 0);
+    assert_eq!(glb.json["cameras"][0]["name"], "view");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn tube_flags_are_checked() {
+    for (args, want) in [
+        (
+            &["--gltf-tube-radius", "0"][..],
+            "--gltf-tube-radius 0: the tubes' radius must be a finite number above 0",
+        ),
+        (
+            &["--gltf-tube-radius", "nan"][..],
+            "--gltf-tube-radius NaN: the tubes' radius must be a finite number above 0",
+        ),
+        (
+            &["--gltf-net", "lines", "--gltf-tube-radius", "2"][..],
+            "--gltf-tube-radius sets the tubes of --gltf-net tubes, not lines",
+        ),
+    ] {
+        let dir = common::temp_path("gltf-flags");
+        let out = common::command()
+            .args(["run", "goal", "--steps", "2", "--export", "gltf", "--out"])
+            .arg(&dir)
+            .args(args)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(want), "{args:?}: {err}");
+        assert!(!dir.exists(), "nothing written");
+    }
+    let (code, _, err) =
+        common::deforma_text(&["run", "goal", "--steps", "2", "--gltf-net", "lines"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("--gltf-net sets how --export gltf draws the net"),
+        "{err}"
+    );
 }

@@ -99,8 +99,7 @@ fn mp4_needs_ffmpeg_and_says_so() {
         .output()
         .map(|o| o.status.success())
         .unwrap_or(false);
-    if !have {
-        eprintln!("NOTICE: ffmpeg is not installed; the MP4 encoding itself was not tried");
+    if !common::need(have, "ffmpeg (to encode a real MP4)") {
         return;
     }
     let out = deforma(

@@ -2,8 +2,8 @@
 //! binary's `--screenshot` mode), and checks the picture where the viewer says things are. Goal:
 //! the ball's colour at the ball, a spring at the springs, pins at the pins, background away
 //! from the net, the egui panel on the left. Sea: the beach ball's stripes at the ball, the
-//! sea's blue at the surface points. Skips, with a notice, only when `xvfb-run` is absent
-//! (`.ci/run` installs it, so CI always runs this).
+//! sea's blue at the surface points. Without `xvfb-run` it fails under `CI=true` (`.ci/run`
+//! installs it) and skips with a notice otherwise.
 
 use std::path::Path;
 use std::process::Command;
@@ -90,6 +90,10 @@ fn in_scene((x, y): (f64, f64), panel: f64) -> bool {
 #[test]
 fn native_viewer_draws_net_and_ball() {
     if !xvfb() {
+        assert!(
+            !std::env::var("CI").is_ok_and(|v| v == "true"),
+            "CI=true and xvfb-run is not installed (.ci/run installs it)"
+        );
         println!("SKIPPED native_viewer_draws_net_and_ball: xvfb-run is not installed (apt-get install xvfb)");
         return;
     }
@@ -184,6 +188,10 @@ fn sea_blue(p: [u8; 3]) -> bool {
 #[test]
 fn native_viewer_draws_the_sea_and_beach_ball() {
     if !xvfb() {
+        assert!(
+            !std::env::var("CI").is_ok_and(|v| v == "true"),
+            "CI=true and xvfb-run is not installed (.ci/run installs it)"
+        );
         println!("SKIPPED native_viewer_draws_the_sea_and_beach_ball: xvfb-run is not installed");
         return;
     }

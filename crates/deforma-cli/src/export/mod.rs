@@ -20,7 +20,7 @@ use crate::output::{Entry, FrameOutput, OutputSet};
 use crate::render::camera::Orbit;
 use crate::render::{self, FrameSink, RenderOptions};
 
-use gltf::GltfRecorder;
+use gltf::{GltfRecorder, NetLook, NetStyle};
 use obj::{FrameFormat, ObjFrames};
 use series::Series;
 
@@ -42,9 +42,26 @@ pub struct OutputArgs {
     /// Without it each scene kind has its own view.
     #[arg(long, value_name = "A,E,D", value_parser = Orbit::parse, allow_hyphen_values = true)]
     pub camera: Option<Orbit>,
-    /// Write the whole run as an animated binary glTF 2.0 file into --out (scene.glb).
+    /// Write the whole run as an animated binary glTF 2.0 file into --out (scene.glb). Each
+    /// output frame holds the net's shape (tubes or lines, see --gltf-net) with its springs'
+    /// load colours, torn springs gone, and the ball's position and rotation; the sea's shape
+    /// and normals come at most 30 times a second (every k-th frame). The file also holds the
+    /// pictures' camera, named `view`, and a sun light (KHR_lights_punctual).
     #[arg(long, value_enum, value_name = "FORMAT")]
     pub export: Option<Export>,
+    /// With --export gltf: how the net's springs are drawn. `tubes` (the default): each spring
+    /// a thin three-sided tube, which every glTF client renders (Blender included); `lines`:
+    /// each spring a line, a third of the file, which Blender does not render.
+    #[arg(long = "gltf-net", value_enum, value_name = "STYLE")]
+    pub gltf_net: Option<NetStyle>,
+    /// With --export gltf: the net's tubes' radius, units (default: a tenth of the net's
+    /// smaller rest spacing: 2 for the report's net).
+    #[arg(
+        long = "gltf-tube-radius",
+        value_name = "R",
+        allow_hyphen_values = true
+    )]
+    pub gltf_tube_radius: Option<f64>,
 }
 
 /// `--export`: animated scene files.
@@ -77,12 +94,44 @@ impl OutputArgs {
                 ));
             }
         }
+        if self.export != Some(Export::Gltf) {
+            for (given, flag) in [
+                (self.gltf_net.is_some(), "--gltf-net"),
+                (self.gltf_tube_radius.is_some(), "--gltf-tube-radius"),
+            ] {
+                if given {
+                    return Err(Failure::Input(format!(
+                        "{flag} sets how --export gltf draws the net: give it with --export gltf"
+                    )));
+                }
+            }
+        }
+        if let Some(r) = self.gltf_tube_radius {
+            if self.gltf_net == Some(NetStyle::Lines) {
+                return Err(Failure::Input(
+                    "--gltf-tube-radius sets the tubes of --gltf-net tubes, not lines".into(),
+                ));
+            }
+            if !(r.is_finite() && r > 0.0) {
+                return Err(Failure::Input(format!(
+                    "--gltf-tube-radius {r}: the tubes' radius must be a finite number above 0 (units)"
+                )));
+            }
+        }
         Ok(())
     }
 
     /// The camera of the pictures (and of the glTF's camera node).
     pub fn orbit(&self, scene: &Scene) -> Orbit {
         self.camera.unwrap_or_else(|| render::default_orbit(scene))
+    }
+
+    /// How --export gltf draws the net.
+    pub fn net_look(&self) -> NetLook {
+        NetLook {
+            style: self.gltf_net.unwrap_or_default(),
+            radius: self.gltf_tube_radius,
+        }
     }
 
     /// The width / height of the pictures.
@@ -111,7 +160,7 @@ pub fn entries(args: &OutputArgs) -> Vec<Entry> {
 /// past the format's 4 GiB.
 pub fn check(args: &OutputArgs, sim: &Simulation, fps: f64, frames: u64) -> Result<(), Failure> {
     if args.export == Some(Export::Gltf) {
-        gltf::check_size(&sim.frame(), fps, frames)?;
+        gltf::check_size(&sim.frame(), fps, frames, args.net_look())?;
     }
     Ok(())
 }
@@ -137,7 +186,7 @@ pub fn outputs(
         outputs.push(Box::new(FrameSink::new(opts, scene, out)?));
     }
     if args.export == Some(Export::Gltf) {
-        let mut g = GltfRecorder::new(&sim.frame(), &scene.name, fps, out)?;
+        let mut g = GltfRecorder::new(&sim.frame(), &scene.name, fps, args.net_look(), out)?;
         g.set_camera(&args.orbit(scene), args.aspect());
         outputs.push(Box::new(g));
     }

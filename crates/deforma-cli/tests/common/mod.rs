@@ -36,3 +36,33 @@ pub fn temp_path(name: &str) -> PathBuf {
     let _ = std::fs::remove_file(&p);
     p
 }
+
+/// Whether CI asks every test to run (`CI=true`): a missing tool then fails the test instead of
+/// skipping it.
+pub fn in_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| v == "true")
+}
+
+/// Whether a test (or a part of one) that needs `what` may go on: yes if `present`; if not, it
+/// fails under `CI=true` (CI installs every tool, `.ci/run`) and otherwise prints why it skips.
+pub fn need(present: bool, what: &str) -> bool {
+    if present {
+        return true;
+    }
+    assert!(
+        !in_ci(),
+        "this test needs {what}, which CI installs (.ci/run), and it is missing"
+    );
+    eprintln!("NOTICE: skipped: {what} is missing (under CI=true this fails)");
+    false
+}
+
+/// Whether `program ARG` runs and exits 0 (a tool is installed).
+pub fn runs(program: &str, arg: &str) -> bool {
+    Command::new(program)
+        .arg(arg)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success())
+}

@@ -75,8 +75,12 @@ impl Kind {
             Kind::Gif => &["--render", "gif", "--size", "160x90", "--fps", "100"],
             Kind::Mp4 => &["--render", "mp4", "--size", "160x90", "--fps", "100"],
             // A long run at 100 frames/s would pass glTF's 4 GiB, which is refused before it runs.
-            Kind::Gltf if len == Len::Long => &["--export", "gltf", "--fps", "2"],
-            Kind::Gltf => &["--export", "gltf", "--fps", "100"],
+            // Lines, the smaller net (a few MB in `Medium`, which the full-disk test's tmpfs
+            // must hold twice over); the tubes' file is the same transaction, three times larger.
+            Kind::Gltf if len == Len::Long => {
+                &["--export", "gltf", "--gltf-net", "lines", "--fps", "2"]
+            }
+            Kind::Gltf => &["--export", "gltf", "--gltf-net", "lines", "--fps", "100"],
             Kind::Study => &[],
         };
         a.extend(more.iter().map(|s| s.to_string()));

@@ -107,12 +107,13 @@ enum Item {
     View(Bytes, Option<u32>),
     Acc(Acc),
     /// A mesh's `count` morph targets of `n` vertices: for each, a view of its position deltas
-    /// and its accessor (bounds from the file), then, with `normals`, the same for its normals.
+    /// and its accessor (bounds from the file), then the same (without bounds) for each of its
+    /// other morphed attributes, `morphed`.
     Targets {
         mesh: usize,
         count: usize,
         n: usize,
-        normals: bool,
+        morphed: &'static [&'static str],
     },
 }
 
@@ -160,15 +161,21 @@ impl Layout {
     }
 
     /// Adds a mesh's targets; returns the first one's position accessor.
-    fn targets(&mut self, mesh: usize, count: usize, n: usize, normals: bool) -> usize {
+    fn targets(
+        &mut self,
+        mesh: usize,
+        count: usize,
+        n: usize,
+        morphed: &'static [&'static str],
+    ) -> usize {
         let first = self.accessors;
         self.items.push(Item::Targets {
             mesh,
             count,
             n,
-            normals,
+            morphed,
         });
-        let per = if normals { 2 } else { 1 };
+        let per = 1 + morphed.len();
         self.views += per * count;
         self.accessors += per * count;
         first
@@ -184,7 +191,7 @@ impl Layout {
                     mesh,
                     count,
                     n,
-                    normals,
+                    morphed,
                 } => {
                     let len = 12 * n as u64;
                     let pos = Acc::Float {
@@ -201,7 +208,7 @@ impl Layout {
                     for _ in 0..count {
                         f(Elem::View(&view, Some(ARRAY_BUFFER)))?;
                         f(Elem::Acc(&pos))?;
-                        if normals {
+                        for _ in morphed {
                             f(Elem::View(&view, Some(ARRAY_BUFFER)))?;
                             f(Elem::Acc(&nor))?;
                         }
@@ -234,11 +241,12 @@ enum Elem<'a> {
 enum Stream {
     Accessors,
     Views,
-    /// A mesh's targets: `count` of them from accessor `first`.
+    /// A mesh's targets: `count` of them from accessor `first`, each with `POSITION` and the
+    /// attributes `morphed`.
     Targets {
         first: usize,
         count: usize,
-        normals: bool,
+        morphed: &'static [&'static str],
     },
     /// A mesh's initial weights: `count` zeros.
     Weights(usize),
@@ -328,10 +336,16 @@ pub fn write(r: &mut GltfRecorder) -> Result<u64, Failure> {
             "POSITION".into(),
             json!(g.vec3(base, true, Some(ARRAY_BUFFER))),
         );
-        if m.normals {
+        for (name, values) in m.morphed.iter().zip(&tr.base_extra) {
             attributes.insert(
-                "NORMAL".into(),
-                json!(g.vec3(&tr.base_normals, false, Some(ARRAY_BUFFER))),
+                (*name).into(),
+                json!(g.vec3(values, false, Some(ARRAY_BUFFER))),
+            );
+        }
+        if let Some(c) = m.still_colour {
+            attributes.insert(
+                "COLOR_0".into(),
+                json!(g.vec3(&vec![c; n], false, Some(ARRAY_BUFFER))),
             );
         }
         let idx_bytes: Vec<u8> = m.indices.iter().flat_map(|i| i.to_le_bytes()).collect();
@@ -341,7 +355,7 @@ pub fn write(r: &mut GltfRecorder) -> Result<u64, Failure> {
             count: m.indices.len(),
             max: max_i,
         });
-        let first_target = g.targets(mi, mf - 1, n, m.normals);
+        let first_target = g.targets(mi, mf - 1, n, m.morphed);
         materials.push(json!({
             "name": m.name,
             "pbrMetallicRoughness": {"baseColorFactor": m.colour, "metallicFactor": 0.0, "roughnessFactor": 0.6},
@@ -354,7 +368,7 @@ pub fn write(r: &mut GltfRecorder) -> Result<u64, Failure> {
                 Stream::Targets {
                     first: first_target,
                     count: mf - 1,
-                    normals: m.normals,
+                    morphed: m.morphed,
                 },
                 &mut streams,
             );
@@ -433,6 +447,10 @@ pub fn write(r: &mut GltfRecorder) -> Result<u64, Failure> {
             "yfov": FOV_Y_DEG.to_radians(), "aspectRatio": aspect, "znear": crate::render::camera::NEAR}}));
         nodes.push(json!({"name": "view", "camera": 0, "translation": eye, "rotation": rot}));
     }
+    // The sun of the pictures (`render::paint::SUN`), as a KHR_lights_punctual directional
+    // light: it shines along its node's −z.
+    nodes.push(json!({"name": "sun", "rotation": sun_rotation(),
+        "extensions": {"KHR_lights_punctual": {"light": 0}}}));
     let bin_len = g.bin_len();
     let accessors = stream(Stream::Accessors, &mut streams);
     let views = stream(Stream::Views, &mut streams);
@@ -451,6 +469,9 @@ pub fn write(r: &mut GltfRecorder) -> Result<u64, Failure> {
     if !cameras.is_empty() {
         root["cameras"] = json!(cameras);
     }
+    root["extensionsUsed"] = json!(["KHR_lights_punctual"]);
+    root["extensions"] = json!({"KHR_lights_punctual": {"lights": [
+        {"name": "sun", "type": "directional", "color": [1.0, 1.0, 1.0], "intensity": SUN_INTENSITY}]}});
     if !channels.is_empty() {
         root["animations"] = json!([{"name": "run", "samplers": samplers, "channels": channels}]);
     }
@@ -668,15 +689,16 @@ fn write_stream(
         Stream::Targets {
             first: a0,
             count,
-            normals,
+            morphed,
         } => {
+            let per = 1 + morphed.len();
             for k in 0..count {
-                let v = if normals {
-                    json!({"POSITION": a0 + 2 * k, "NORMAL": a0 + 2 * k + 1})
-                } else {
-                    json!({"POSITION": a0 + k})
-                };
-                item(w, &v)?;
+                let mut v = serde_json::Map::new();
+                v.insert("POSITION".into(), json!(a0 + per * k));
+                for (e, name) in morphed.iter().enumerate() {
+                    v.insert((*name).into(), json!(a0 + per * k + 1 + e));
+                }
+                item(w, &Value::Object(v))?;
             }
         }
         Stream::Weights(count) => {
@@ -686,6 +708,32 @@ fn write_stream(
         }
     }
     w.write_all(b"]")
+}
+
+/// The sun's intensity (lux, as KHR_lights_punctual has it): a glTF viewer's usual daylight.
+/// Blender's importer divides it by 683 unless told `convert_lighting_mode = "COMPAT"`, as
+/// `scripts/load-gltf-blender.py` does.
+pub const SUN_INTENSITY: f64 = 3.0;
+
+/// The rotation (glTF x, y, z, w) of a node whose −z points from the sun (along −`SUN`).
+fn sun_rotation() -> [f64; 4] {
+    let s = crate::render::paint::SUN;
+    let forward = [-s[0], -s[1], -s[2]];
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
+    let unit = |v: [f64; 3]| {
+        let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        v.map(|x| x / n)
+    };
+    let forward = unit(forward);
+    let right = unit(cross(forward, [0.0, 1.0, 0.0]));
+    let up = cross(right, forward);
+    super::look_rotation(right, up, forward)
 }
 
 /// Positions, normals and colours of a triangle list.

@@ -2,24 +2,28 @@
 //! a 12-byte header, a JSON chunk and a BIN chunk, each padded to 4 bytes.
 //!
 //! How the animation is stored:
-//! - The net is a `LINES` mesh with two vertices per spring of the start (a spring's own copy
-//!   of each end, so a broken spring can vanish): vertex `2 s` and `2 s + 1` are the ends of
-//!   spring `s`. Its moving vertices are morph targets: the base shape is frame 0, target
-//!   `k − 1` holds frame k's positions minus frame 0's, and a `weights` animation with `STEP`
-//!   interpolation sets target `k − 1` to 1 (all others 0) from time k / fps on. A spring broken
-//!   at frame k has both ends at its first particle from then on: a zero-length line, drawn as
-//!   nothing.
+//! - The net is, by default (`--gltf-net tubes`), a `TRIANGLES` mesh with a thin three-sided
+//!   tube per spring of the start ([`tube_vertices`]: six vertices, six triangles; radius
+//!   `--gltf-tube-radius`, default [`default_tube_radius`]), which every client renders; or
+//!   (`--gltf-net lines`) a `LINES` mesh with two vertices per spring, which Blender does not
+//!   render. A spring has its own copy of each end, so a broken one can vanish: from the frame
+//!   it breaks all its vertices sit at its first particle (zero area or length, drawn as
+//!   nothing). `COLOR_0` holds each spring's load colour (the pictures' ramp) and moves with
+//!   the shape. Its moving vertices are morph targets: the base shape is frame 0, target
+//!   `k − 1` holds frame k's positions and colours minus frame 0's, and a `weights` animation
+//!   with `STEP` interpolation sets target `k − 1` to 1 (all others 0) from time k / fps on.
 //! - The sea is a `TRIANGLES` mesh animated the same way (positions and normals as morph
-//!   targets). To keep files small its grid is thinned to at most [`SEA_MAX_SEGMENTS`] segments
-//!   a side (rows and columns spread evenly over the height map, the edges kept), and its
-//!   shapes are kept at most [`SEA_MAX_FPS`] times a second (every k-th output frame, with
-//!   their own times); the ball keeps every frame.
+//!   targets, a still `COLOR_0` of water). To keep files small its grid is thinned to at most
+//!   [`SEA_MAX_SEGMENTS`] segments a side (rows and columns spread evenly over the height map,
+//!   the edges kept), and its shapes are kept at most [`SEA_MAX_FPS`] times a second (every
+//!   k-th output frame, with their own times); the ball keeps every frame.
 //! - The weights tracks are sparse accessors (zeros but for the ones), so a file grows linearly
 //!   with the frame count.
 //! - The ball is a node holding a beach-ball sphere mesh (segment colours as `COLOR_0`), with a
 //!   `translation` and a `rotation` animation, `LINEAR` between frames.
-//!
-//! - A camera node `view` holds the pictures' camera (`--camera` or the scene kind's default).
+//! - A camera node `view` (its camera named `view` too) holds the pictures' camera (`--camera`
+//!   or the scene kind's default), and a node `sun` a directional light
+//!   (`KHR_lights_punctual`) from the pictures' sun.
 //!
 //! `asset.extras` records the scene name, the frame count and the frame rate.
 //!
@@ -48,6 +52,9 @@ pub const SEA_MAX_SEGMENTS: usize = 32;
 
 /// The sea's exported shapes come at most this many times a second (every k-th output frame).
 pub const SEA_MAX_FPS: f64 = 30.0;
+
+/// The sea's colour (`COLOR_0` of every vertex; the material is white, so the two multiply to it).
+pub const SEA_COLOUR: [f32; 3] = [0.05, 0.30, 0.45];
 
 /// The largest GLB file: its header's total length is a 32-bit number.
 pub const MAX_GLB_BYTES: u64 = u32::MAX as u64;
@@ -99,9 +106,10 @@ impl Spool {
 /// What a moving mesh has recorded: its first shape in memory, the rest in working files.
 #[derive(Default)]
 struct Track {
-    /// Frame 0's positions (and normals): the base shape.
+    /// Frame 0's positions: the base shape.
     base: Vec<[f32; 3]>,
-    base_normals: Vec<[f32; 3]>,
+    /// Frame 0's values of each of the mesh's other morphed attributes ([`MovingMesh::morphed`]).
+    base_extra: Vec<Vec<[f32; 3]>>,
     /// Frames kept.
     kept: usize,
     /// Frames offered (every `stride`-th is kept).
@@ -111,7 +119,8 @@ struct Track {
     last_time: f32,
     /// Each kept frame's time (f32).
     times: Option<Spool>,
-    /// Each target (kept frame after the first): its position deltas, then its normal deltas.
+    /// Each target (kept frame after the first): its position deltas, then the deltas of each
+    /// other morphed attribute in [`MovingMesh::morphed`]'s order.
     targets: Option<Spool>,
     /// Each target's position-delta bounds: min x, y, z, max x, y, z (f32).
     bounds: Option<Spool>,
@@ -124,8 +133,13 @@ struct MovingMesh {
     shape: Shape,
     mode: u32,
     indices: Vec<u32>,
-    /// Whether it has normals (lit surfaces).
-    normals: bool,
+    /// The attributes besides `POSITION` that move with it, each a VEC3 per vertex in the base
+    /// shape and in every morph target: `NORMAL` (the sea's lit surface), `COLOR_0` (the net's
+    /// load colours).
+    morphed: &'static [&'static str],
+    /// A `COLOR_0` the same in every vertex and frame (the sea's water), for clients that show
+    /// vertex colours (Blender's Workbench) as well as those that show the material's.
+    still_colour: Option<[f32; 3]>,
     colour: [f32; 4],
     double_sided: bool,
     /// Every `stride`-th frame offered is kept.
@@ -149,18 +163,81 @@ impl MovingMesh {
     /// Its vertices.
     fn vertices(&self) -> usize {
         match &self.shape {
-            Shape::Net(s) => 2 * s.len(),
+            Shape::Net(s, style) => style.vertices_per_spring() * s.len(),
             Shape::Sea(p) => p.len(),
         }
     }
 }
 
+/// How `--export gltf` draws the net's springs (`--gltf-net`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum NetStyle {
+    /// Each spring a thin three-sided tube (`TRIANGLES`): renders in every glTF client
+    /// (Blender's Workbench, Eevee and Cycles, three.js, game engines). Six vertices a spring.
+    #[default]
+    Tubes,
+    /// Each spring a line (`LINES`): the smallest file, drawn by three.js and most viewers but
+    /// not rendered by Blender (it keeps lines as loose edges). Two vertices a spring.
+    Lines,
+}
+
+impl NetStyle {
+    /// Vertices of one spring.
+    pub fn vertices_per_spring(self) -> usize {
+        match self {
+            NetStyle::Tubes => 2 * TUBE_SIDES,
+            NetStyle::Lines => 2,
+        }
+    }
+
+    /// Its name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            NetStyle::Tubes => "tubes",
+            NetStyle::Lines => "lines",
+        }
+    }
+}
+
+/// Sides of a spring's tube (a triangular prism: the fewest that look round from every side).
+pub const TUBE_SIDES: usize = 3;
+
+/// How the net is exported: its style and, for tubes, their radius in scene units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NetLook {
+    /// Tubes or lines.
+    pub style: NetStyle,
+    /// The tubes' radius (units); `None`: [`default_tube_radius`] of the net.
+    pub radius: Option<f64>,
+}
+
+/// The tubes' radius when `--gltf-tube-radius` is not given: a tenth of the net's smaller rest
+/// spacing (2 units for the report's 40 × 20 spacing), thin beside the springs' length and a
+/// pixel or two wide in a picture that frames the net.
+pub fn default_tube_radius(spacing: [f64; 2]) -> f64 {
+    0.1 * spacing[0].min(spacing[1])
+}
+
 /// The vertices of a [`MovingMesh`].
 enum Shape {
-    /// The net: each start spring as (family, i, j, particle a, particle b), two vertices each.
-    Net(Vec<(usize, usize, usize, usize, usize)>),
+    /// The net: each start spring as (family, i, j, particle a, particle b), drawn as `style`
+    /// with tubes of `radius`.
+    Net(Vec<(usize, usize, usize, usize, usize)>, NetShape),
     /// The sea: the height-map points kept, as indices of the map.
     Sea(Vec<usize>),
+}
+
+/// How a net's springs become vertices.
+#[derive(Debug, Clone, Copy)]
+struct NetShape {
+    style: NetStyle,
+    radius: f64,
+}
+
+impl NetShape {
+    fn vertices_per_spring(self) -> usize {
+        self.style.vertices_per_spring()
+    }
 }
 
 /// The ball's track: its first pose in memory, every pose in working files.
@@ -272,8 +349,8 @@ fn f3(p: [f64; 3]) -> [f32; 3] {
     [p[0] as f32, p[1] as f32, p[2] as f32]
 }
 
-/// The net's mesh: two vertices for each spring of the start.
-fn net_mesh(frame: &NetFrame<'_>) -> MovingMesh {
+/// The net's mesh: a tube (or a line) for each spring of the start.
+fn net_mesh(frame: &NetFrame<'_>, look: NetLook) -> MovingMesh {
     let net = frame.net;
     let mut springs = Vec::new();
     for (f, fam) in net.families.iter().enumerate() {
@@ -287,18 +364,88 @@ fn net_mesh(frame: &NetFrame<'_>) -> MovingMesh {
             }
         }
     }
-    let indices = (0..2 * springs.len() as u32).collect();
+    let shape = NetShape {
+        style: look.style,
+        radius: look
+            .radius
+            .unwrap_or_else(|| default_tube_radius(net.spacing)),
+    };
+    let (mode, indices) = match look.style {
+        NetStyle::Lines => (1, (0..2 * springs.len() as u32).collect()),
+        NetStyle::Tubes => {
+            // Vertices 6 s .. 6 s + 2 are the ring at the spring's first end, 6 s + 3 .. 6 s + 5
+            // the ring at its second; each side is a quad of two triangles.
+            let n = TUBE_SIDES as u32;
+            let mut idx = Vec::with_capacity(springs.len() * 6 * TUBE_SIDES);
+            for s in 0..springs.len() as u32 {
+                let (a, b) = (2 * n * s, 2 * n * s + n);
+                for k in 0..n {
+                    let k1 = (k + 1) % n;
+                    idx.extend_from_slice(&[a + k, a + k1, b + k1, a + k, b + k1, b + k]);
+                }
+            }
+            (4, idx)
+        }
+    };
     MovingMesh {
         name: "net",
-        shape: Shape::Net(springs),
-        mode: 1,
+        shape: Shape::Net(springs, shape),
+        mode,
         indices,
-        normals: false,
-        colour: [0.80, 0.87, 0.95, 1.0],
+        morphed: &["COLOR_0"],
+        still_colour: None,
+        colour: [1.0, 1.0, 1.0, 1.0],
         double_sided: false,
         stride: 1,
         track: Track::default(),
     }
+}
+
+/// A unit vector across `d` (not parallel to it): `d × ẑ` for a spring off the z axis (the
+/// net's rest plane is z = 0, so its springs start across z), else `d × x̂`.
+fn across(d: [f64; 3]) -> [f64; 3] {
+    let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    let u = if l > 0.0 && (d[0] * d[0] + d[1] * d[1]) > 1e-6 * l * l {
+        [d[1], -d[0], 0.0]
+    } else {
+        [0.0, d[2], -d[1]]
+    };
+    let n = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
+    if n > 0.0 {
+        u.map(|v| v / n)
+    } else {
+        [1.0, 0.0, 0.0]
+    }
+}
+
+/// The six vertices of the tube of radius `r` from `a` to `b`: a ring of three about each end,
+/// at angles 0, 120° and 240° around the axis. A zero-length spring gives six copies of `a`.
+pub fn tube_vertices(a: [f64; 3], b: [f64; 3], r: f64) -> [[f64; 3]; 2 * TUBE_SIDES] {
+    let d = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+    let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    if l == 0.0 {
+        return [a; 2 * TUBE_SIDES];
+    }
+    let e = d.map(|v| v / l);
+    let u = across(d);
+    let w = [
+        e[1] * u[2] - e[2] * u[1],
+        e[2] * u[0] - e[0] * u[2],
+        e[0] * u[1] - e[1] * u[0],
+    ];
+    let mut out = [[0.0; 3]; 2 * TUBE_SIDES];
+    for k in 0..TUBE_SIDES {
+        let t = k as f64 * std::f64::consts::TAU / TUBE_SIDES as f64;
+        let (c, s) = (t.cos() * r, t.sin() * r);
+        let off = [
+            c * u[0] + s * w[0],
+            c * u[1] + s * w[1],
+            c * u[2] + s * w[2],
+        ];
+        out[k] = [a[0] + off[0], a[1] + off[1], a[2] + off[2]];
+        out[TUBE_SIDES + k] = [b[0] + off[0], b[1] + off[1], b[2] + off[2]];
+    }
+    out
 }
 
 /// The sea's mesh: `map`'s grid thinned to at most [`SEA_MAX_SEGMENTS`] segments a side, its
@@ -328,19 +475,21 @@ fn sea_mesh(map: &HeightMap, fps: f64) -> MovingMesh {
         shape: Shape::Sea(sea_points),
         mode: 4,
         indices,
-        normals: true,
-        colour: [0.05, 0.30, 0.45, 1.0],
+        morphed: &["NORMAL"],
+        still_colour: Some(SEA_COLOUR),
+        colour: [1.0, 1.0, 1.0, 1.0],
         double_sided: true,
         stride: (fps / SEA_MAX_FPS).ceil().max(1.0) as usize,
         track: Track::default(),
     }
 }
 
-/// The meshes of a run whose first frame is `first`: the net's and the sea's, whichever it has.
-fn meshes(first: &Frame<'_>, fps: f64) -> Vec<MovingMesh> {
+/// The meshes of a run whose first frame is `first`: the net's (drawn as `look` says) and the
+/// sea's, whichever it has.
+fn meshes(first: &Frame<'_>, fps: f64, look: NetLook) -> Vec<MovingMesh> {
     let mut meshes = Vec::new();
     if let Some(net) = &first.net {
-        meshes.push(net_mesh(net));
+        meshes.push(net_mesh(net, look));
     }
     if let Some(map) = first.sea {
         meshes.push(sea_mesh(map, fps));
@@ -351,15 +500,18 @@ fn meshes(first: &Frame<'_>, fps: f64) -> Vec<MovingMesh> {
 /// Refuses (exit 2, before the run) a run whose `scene.glb` a GLB file cannot hold: `frames`
 /// output frames at `fps` from the first frame `first`. The binary chunk's size is exact; the
 /// JSON's is bounded above (1 KiB a morph target, 64 KiB besides).
-pub fn check_size(first: &Frame<'_>, fps: f64, frames: u64) -> Result<(), Failure> {
-    let meshes = meshes(first, fps);
+pub fn check_size(first: &Frame<'_>, fps: f64, frames: u64, look: NetLook) -> Result<(), Failure> {
+    let meshes = meshes(first, fps, look);
     let mut bin = 0u64;
     let mut json = 64 * 1024u64;
     let mut shared_times = false;
     for m in &meshes {
         let (n, mf) = (m.vertices() as u64, m.kept_of(frames));
-        let per = 12 * n * if m.normals { 2 } else { 1 };
+        let per = 12 * n * (1 + m.morphed.len() as u64);
         bin += per + 4 * m.indices.len() as u64;
+        if m.still_colour.is_some() {
+            bin += 12 * n;
+        }
         let targets = mf.saturating_sub(1);
         bin = bin.saturating_add(targets.saturating_mul(per));
         json = json.saturating_add(targets.saturating_mul(1024));
@@ -392,12 +544,55 @@ pub fn check_size(first: &Frame<'_>, fps: f64, frames: u64) -> Result<(), Failur
         return Err(Failure::Input(format!(
             "--export gltf: this run's scene.glb would take about {:.2} GiB ({frames} frames; {what}), \
              past the {} bytes (4 GiB) a binary glTF file can hold (its lengths are 32-bit numbers); \
-             make the run shorter (--duration, --steps), lower --fps, or export a smaller net",
+             make the run shorter (--duration, --steps), lower --fps, export a smaller net, \
+             or draw the net with --gltf-net lines (a third of the tubes' size)",
             total as f64 / (1u64 << 30) as f64,
             MAX_GLB_BYTES
         )));
     }
     Ok(())
+}
+
+/// The net's vertices in a frame (each start spring's tube or line; a broken spring's all at its
+/// first particle: nothing to draw) and their colours (the pictures' load colours, a broken
+/// spring's the rest colour).
+fn net_shape(
+    net: &NetFrame<'_>,
+    springs: &[(usize, usize, usize, usize, usize)],
+    shape: NetShape,
+) -> (Vec<[f32; 3]>, Vec<Vec<[f32; 3]>>) {
+    let per = shape.vertices_per_spring();
+    let law = net.net.law();
+    let mut verts = Vec::with_capacity(per * springs.len());
+    let mut colours = Vec::with_capacity(per * springs.len());
+    for &(f, i, j, a, b) in springs {
+        let fam = &net.net.families[f];
+        let alive = fam.is_alive(i, j);
+        let (pa, pb) = (net.position(a), net.position(b));
+        let load = if alive {
+            let d = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]];
+            law.load(
+                deforma::net::spring::length(d),
+                fam.rest_length,
+                net.net.break_force,
+            )
+        } else {
+            0.0
+        };
+        let c = crate::render::paint::tension_colour(load);
+        match (shape.style, alive) {
+            (NetStyle::Lines, _) => {
+                verts.push(f3(pa));
+                verts.push(f3(if alive { pb } else { pa }));
+            }
+            (NetStyle::Tubes, true) => {
+                verts.extend(tube_vertices(pa, pb, shape.radius).iter().map(|&p| f3(p)));
+            }
+            (NetStyle::Tubes, false) => verts.extend(std::iter::repeat_n(f3(pa), per)),
+        }
+        colours.extend(std::iter::repeat_n(c, per));
+    }
+    (verts, vec![colours])
 }
 
 impl GltfRecorder {
@@ -408,6 +603,7 @@ impl GltfRecorder {
         first: &Frame<'_>,
         scene_name: &str,
         fps: f64,
+        look: NetLook,
         out: &OutputSet,
     ) -> Result<GltfRecorder, Failure> {
         let spools = OutSpools {
@@ -415,7 +611,7 @@ impl GltfRecorder {
             shown: out.shown("scene.glb"),
             file: out.path("scene.glb"),
         };
-        let mut meshes = meshes(first, fps);
+        let mut meshes = meshes(first, fps, look);
         for (k, m) in meshes.iter_mut().enumerate() {
             m.track.times = Some(spools.spool(&format!("{k}-times"))?);
             m.track.targets = Some(spools.spool(&format!("{k}-targets"))?);
@@ -467,25 +663,14 @@ impl GltfRecorder {
             if !m.keeps_next() {
                 continue;
             }
-            let (positions, normals) = match (&m.shape, &frame.net, frame.sea) {
-                (Shape::Net(springs), Some(net), _) => {
-                    let x = net.positions;
-                    let pos = |p: usize| [x[0][p] as f32, x[1][p] as f32, x[2][p] as f32];
-                    let mut verts = Vec::with_capacity(2 * springs.len());
-                    for &(f, i, j, a, b) in springs {
-                        let alive = net.net.families[f].is_alive(i, j);
-                        verts.push(pos(a));
-                        verts.push(if alive { pos(b) } else { pos(a) });
-                    }
-                    (verts, None)
-                }
+            let (positions, extra) = match (&m.shape, &frame.net, frame.sea) {
+                (Shape::Net(springs, shape), Some(net), _) => net_shape(net, springs, *shape),
                 (Shape::Sea(pts), _, Some(map)) => (
                     pts.iter().map(|&p| f3(map.position(p))).collect(),
-                    Some(
-                        pts.iter()
-                            .map(|&p| f3([map.normal[0][p], map.normal[1][p], map.normal[2][p]]))
-                            .collect::<Vec<_>>(),
-                    ),
+                    vec![pts
+                        .iter()
+                        .map(|&p| f3([map.normal[0][p], map.normal[1][p], map.normal[2][p]]))
+                        .collect::<Vec<_>>()],
                 ),
                 _ => continue,
             };
@@ -497,15 +682,17 @@ impl GltfRecorder {
             if let Some(s) = tr.times.as_mut() {
                 s.f32s(&[t])?;
             }
+            let delta = |now: &[[f32; 3]], base: &[[f32; 3]]| -> Vec<[f32; 3]> {
+                now.iter()
+                    .zip(base)
+                    .map(|(p, q)| [p[0] - q[0], p[1] - q[1], p[2] - q[2]])
+                    .collect()
+            };
             if tr.kept == 0 {
                 tr.base = positions;
-                tr.base_normals = normals.unwrap_or_default();
+                tr.base_extra = extra;
             } else {
-                let d: Vec<[f32; 3]> = positions
-                    .iter()
-                    .zip(&tr.base)
-                    .map(|(p, q)| [p[0] - q[0], p[1] - q[1], p[2] - q[2]])
-                    .collect();
+                let d = delta(&positions, &tr.base);
                 let (lo, hi) = glb::bounds(&d);
                 if let Some(s) = tr.bounds.as_mut() {
                     s.f32s(&lo)?;
@@ -513,13 +700,8 @@ impl GltfRecorder {
                 }
                 if let Some(s) = tr.targets.as_mut() {
                     s.vec3s(&d)?;
-                    if let Some(nk) = &normals {
-                        let dn: Vec<[f32; 3]> = nk
-                            .iter()
-                            .zip(&tr.base_normals)
-                            .map(|(p, q)| [p[0] - q[0], p[1] - q[1], p[2] - q[2]])
-                            .collect();
-                        s.vec3s(&dn)?;
+                    for (now, base) in extra.iter().zip(&tr.base_extra) {
+                        s.vec3s(&delta(now, base))?;
                     }
                 }
             }
@@ -569,9 +751,14 @@ impl FrameOutput for GltfRecorder {
 
     fn finish(mut self: Box<Self>, _: &mut OutputSet) -> Result<Option<Wrote>, Failure> {
         let size = glb::write(&mut self)?;
+        let net = self.meshes.iter().find_map(|m| match &m.shape {
+            Shape::Net(_, shape) => Some(format!(", the net as {}", shape.style.name())),
+            Shape::Sea(_) => None,
+        });
         let line = format!(
-            "scene.glb ({} frames, {} KiB)",
+            "scene.glb ({} frames{}, {} KiB)",
             self.frames(),
+            net.unwrap_or_default(),
             size.div_ceil(1024)
         );
         Ok(Some(Wrote::Line(line)))
