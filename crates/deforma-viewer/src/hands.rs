@@ -6,9 +6,11 @@
 //!
 //! Pointer events (three-d's, the same on the desktop and in the browser) in the scene:
 //!
-//! - left press on the net (within [`PICK_PX`] of a particle): grab that particle; the drag
-//!   pulls it to the cursor's point on the plane through the grab point facing the camera;
-//!   release lets go. A left drag that misses the net orbits the camera.
+//! - left press on the ball: grab the ball; on the net within [`PICK_PX`] of a particle: grab
+//!   that particle; elsewhere on the net: grab the point under the cursor (its triangle's three
+//!   corners, weighted barycentrically). The drag pulls what is held to the cursor's point on
+//!   the plane through the grab point facing the camera; release lets go. A left drag that
+//!   misses both orbits the camera.
 //! - Shift + left drag (or the *cut* tool): a cut stroke; on release every spring its segment
 //!   crosses, seen along z, is cut: the stroke's two ends are carried onto the net's rest
 //!   plane z = 0 and given to [`GoalSim::cut_along`].
@@ -17,7 +19,7 @@
 //!
 //! No GL here (three-d's camera is pure maths), so it is tested headless.
 
-use deforma::events::{Cut, Event as SceneEvent, GrabAt, Release};
+use deforma::events::{Cut, Event as SceneEvent, GrabAt, Hold, Release};
 use deforma::goal::GoalSim;
 use deforma::net::{Net, NetConfig, Pinned};
 use deforma::scene::Scene;
@@ -56,8 +58,13 @@ impl Tool {
 /// What the left button is doing.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Drag {
-    /// Holding particle `particle`, dragged in the plane through `anchor` facing the camera.
-    Grab { particle: usize, anchor: Vec3 },
+    /// Holding `hold` (whose first particle is `particle`), dragged in the plane through
+    /// `anchor` facing the camera.
+    Grab {
+        particle: usize,
+        hold: Hold,
+        anchor: Vec3,
+    },
     /// A cut stroke from `from`.
     Cut { from: PhysicalPoint },
     /// Orbiting the camera (a left drag that missed the net).
@@ -95,9 +102,60 @@ fn position(g: &GoalSim, p: usize) -> [f64; 3] {
     [x[0][p], x[1][p], x[2][p]]
 }
 
+/// What a grab at `px` (window pixels, y up) holds: the ball where the cursor's ray meets it
+/// before the net; else the particle whose image is within [`PICK_PX`] ([`pick`]); else the
+/// point of the net's triangle under the cursor, with its barycentric weights.
+pub fn pick_hold(camera: &Camera, g: &GoalSim, px: PhysicalPoint) -> Option<Hold> {
+    let nx = g.net().nx;
+    let eye = camera.position();
+    let net_hit = nearest_particle(camera, g, px)
+        .map(|p| {
+            let d = (v3(position(g, p)) - eye).magnitude();
+            (Hold::Node(node_of(p, nx)), d)
+        })
+        .or_else(|| {
+            triangle_under(camera, g, px).map(|(tri, w, d)| {
+                // Weights in f64 that sum to 1 exactly (up to rounding), as an event needs.
+                let (a, b) = (w[0] as f64, w[1] as f64);
+                let weights = [a, b, (1.0 - a - b).max(0.0)];
+                let s: f64 = weights.iter().sum();
+                (
+                    Hold::Point {
+                        nodes: tri.map(|p| node_of(p, nx)),
+                        weights: weights.map(|x| x / s),
+                    },
+                    d,
+                )
+            })
+        });
+    let ball_hit = ray_sphere(camera, px, v3(g.ball_position()), g.ball().radius as f32);
+    match (ball_hit, net_hit) {
+        (Some(tb), Some((_, tn))) if tb <= tn => Some(Hold::Ball),
+        (Some(_), None) => Some(Hold::Ball),
+        (_, Some((h, _))) => Some(h),
+        (None, None) => None,
+    }
+}
+
+/// The distance along the cursor's ray to where it first meets the sphere, if it does.
+fn ray_sphere(camera: &Camera, px: PhysicalPoint, centre: Vec3, radius: f32) -> Option<f32> {
+    let o = camera.position_at_pixel(px);
+    let d = camera.view_direction_at_pixel(px).normalize();
+    let oc = o - centre;
+    let b = oc.dot(d);
+    let c = oc.dot(oc) - radius * radius;
+    let disc = b * b - c;
+    if disc.is_nan() || disc < 0.0 {
+        return None;
+    }
+    let t = -b - disc.sqrt();
+    let t = if t > 0.0 { t } else { -b + disc.sqrt() };
+    (t > 0.0 && t.is_finite()).then(|| t + (o - camera.position()).magnitude())
+}
+
 /// The particle whose image is nearest `px` (window pixels, y up), if within [`PICK_PX`] and
-/// in front of the camera; else the nearest corner of the net's triangle under `px`.
-pub fn pick(camera: &Camera, g: &GoalSim, px: PhysicalPoint) -> Option<usize> {
+/// in front of the camera.
+fn nearest_particle(camera: &Camera, g: &GoalSim, px: PhysicalPoint) -> Option<usize> {
     let eye = camera.position();
     let ahead = camera.view_direction();
     let mut best: Option<(usize, f32)> = None;
@@ -112,15 +170,31 @@ pub fn pick(camera: &Camera, g: &GoalSim, px: PhysicalPoint) -> Option<usize> {
             best = Some((p, d));
         }
     }
-    best.map(|(p, _)| p).or_else(|| pick_in_cell(camera, g, px))
+    best.map(|(p, _)| p)
 }
 
-/// The corner nearest `px` (the largest barycentric weight) of the net's triangle whose image
-/// holds `px`: each grid cell is two triangles, the nearest to the camera wins.
-fn pick_in_cell(camera: &Camera, g: &GoalSim, px: PhysicalPoint) -> Option<usize> {
+/// The node a pin at `px` toggles: the particle whose image is within [`PICK_PX`], else the
+/// corner nearest `px` (the largest barycentric weight) of the net's triangle under it.
+pub fn pick(camera: &Camera, g: &GoalSim, px: PhysicalPoint) -> Option<usize> {
+    nearest_particle(camera, g, px).or_else(|| {
+        triangle_under(camera, g, px).map(|(tri, b, _)| {
+            let k = (0..3).max_by(|&a, &c| b[a].total_cmp(&b[c])).unwrap_or(0);
+            tri[k]
+        })
+    })
+}
+
+/// The net's triangle whose image holds `px` (each grid cell is two triangles; the nearest
+/// to the camera wins): its corners, the barycentric weights of `px` in its image, and its
+/// distance from the eye.
+fn triangle_under(
+    camera: &Camera,
+    g: &GoalSim,
+    px: PhysicalPoint,
+) -> Option<([usize; 3], [f32; 3], f32)> {
     let (nx, ny) = (g.net().nx, g.net().ny);
     let eye = camera.position();
-    let mut best: Option<(usize, f32)> = None;
+    let mut best: Option<([usize; 3], [f32; 3], f32)> = None;
     for j in 0..ny.saturating_sub(1) {
         for i in 0..nx.saturating_sub(1) {
             let c = [
@@ -135,16 +209,15 @@ fn pick_in_cell(camera: &Camera, g: &GoalSim, px: PhysicalPoint) -> Option<usize
                 let Some(b) = barycentric(s, px) else {
                     continue;
                 };
-                let depth = (w[0] + w[1] + w[2]) / 3.0 - eye;
-                let d = depth.magnitude();
-                if best.is_none_or(|(_, bd)| d < bd) {
-                    let k = (0..3).max_by(|&a, &b2| b[a].total_cmp(&b[b2])).unwrap_or(0);
-                    best = Some((tri[k], d));
+                let at = w[0] * b[0] + w[1] * b[1] + w[2] * b[2];
+                let d = (at - eye).magnitude();
+                if best.is_none_or(|(_, _, bd)| d < bd) {
+                    best = Some((tri, b, d));
                 }
             }
         }
     }
-    best.map(|(p, _)| p)
+    best
 }
 
 /// The barycentric weights of `p` in the screen triangle `t`, if inside.
@@ -193,10 +266,18 @@ impl Hands {
         self.drag = None;
     }
 
-    /// Whether a particle is held.
+    /// Whether something is held: its first particle (the ball's index for the ball).
     pub fn holding(&self) -> Option<usize> {
         match self.drag {
             Some(Drag::Grab { particle, .. }) => Some(particle),
+            _ => None,
+        }
+    }
+
+    /// What is held, if anything.
+    pub fn held(&self) -> Option<Hold> {
+        match self.drag {
+            Some(Drag::Grab { hold, .. }) => Some(hold),
             _ => None,
         }
     }
@@ -206,36 +287,48 @@ impl Hands {
         self.events.push(e);
     }
 
-    /// Grabs the particle under `px`; returns it, or `None` where the cursor misses the net.
+    /// Grabs what is under `px` ([`pick_hold`]: the ball, a particle or a point of the net),
+    /// where it is; returns its first particle, or `None` where the cursor misses them all.
     pub fn grab_at(
         &mut self,
         g: &mut GoalSim,
         camera: &Camera,
         px: PhysicalPoint,
     ) -> Option<usize> {
-        let p = pick(camera, g, px)?;
-        let at = position(g, p);
-        g.grab(vec![(p, 1.0)], at).ok()?;
+        let hold = pick_hold(camera, g, px)?;
+        let particles = g.held("grab", hold).ok()?;
+        let mut at = [0.0; 3];
+        for &(p, w) in &particles {
+            let x = position(g, p);
+            for a in 0..3 {
+                at[a] += w * x[a];
+            }
+        }
+        let particle = particles[0].0;
+        g.grab(particles, at).ok()?;
         self.drag = Some(Drag::Grab {
-            particle: p,
+            particle,
+            hold,
             anchor: v3(at),
         });
         self.record(SceneEvent {
             at: g.time(),
-            grab: Some(GrabAt {
-                node: node_of(p, g.net().nx),
-                to: at,
-            }),
+            grab: Some(GrabAt::of(hold, at)),
             ..Default::default()
         });
-        Some(p)
+        Some(particle)
     }
 
     /// Moves the held particle's target to the cursor's point on the plane through the grab
     /// point facing the camera. Recorded as a grab of the node towards the new target (one per
     /// simulated instant: a later move at the same time replaces it).
     pub fn drag_to(&mut self, g: &mut GoalSim, camera: &Camera, px: PhysicalPoint) {
-        let Some(Drag::Grab { particle, anchor }) = self.drag else {
+        let Some(Drag::Grab {
+            particle,
+            hold,
+            anchor,
+        }) = self.drag
+        else {
             return;
         };
         let Some(t) = on_facing_plane(camera, px, anchor) else {
@@ -245,29 +338,36 @@ impl Hands {
         if !matches!(g.move_grab(particle, to), Ok(true)) {
             return;
         }
-        let node = node_of(particle, g.net().nx);
         let e = SceneEvent {
             at: g.time(),
-            grab: Some(GrabAt { node, to }),
+            grab: Some(GrabAt::of(hold, to)),
             ..Default::default()
         };
         match self.events.last_mut() {
-            Some(last) if last.at == e.at && last.grab.is_some_and(|l| l.node == node) => {
+            Some(last) if last.at == e.at && last.grab.is_some_and(|l| l.hold() == Some(hold)) => {
                 *last = e;
             }
             _ => self.record(e),
         }
     }
 
-    /// Lets go of the held particle (recorded as a release).
+    /// Lets go of what is held (recorded as a release of its first node, or of the ball).
     pub fn let_go(&mut self, g: &mut GoalSim) {
-        if let Some(Drag::Grab { particle, .. }) = self.drag.take() {
+        if let Some(Drag::Grab { particle, hold, .. }) = self.drag.take() {
             if g.release(particle) {
+                let release = match hold {
+                    Hold::Ball => Release {
+                        ball: true,
+                        ..Release::default()
+                    },
+                    _ => Release {
+                        node: Some(node_of(particle, g.net().nx)),
+                        ..Release::default()
+                    },
+                };
                 self.record(SceneEvent {
                     at: g.time(),
-                    release: Some(Release {
-                        node: node_of(particle, g.net().nx),
-                    }),
+                    release: Some(release),
                     ..Default::default()
                 });
             }
@@ -417,8 +517,8 @@ impl Hands {
                     ..
                 } => {
                     match self.drag.take() {
-                        Some(Drag::Grab { particle, anchor }) => {
-                            self.drag = Some(Drag::Grab { particle, anchor });
+                        Some(d @ Drag::Grab { .. }) => {
+                            self.drag = Some(d);
                             self.let_go(g);
                         }
                         Some(Drag::Cut { from }) => {

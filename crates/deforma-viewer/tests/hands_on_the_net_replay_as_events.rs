@@ -3,6 +3,7 @@
 //! through the viewer's default camera, and the scene Save writes of them replayed by the
 //! library alone (`GoalSim::new(&saved)`), as `deforma run saved.toml` does.
 
+use deforma::events::Hold;
 use deforma::goal::GoalSim;
 use deforma::net::Pinned;
 use deforma::scene::Scene;
@@ -297,13 +298,13 @@ fn a_left_drag_on_the_net_pulls_it_and_right_drags_orbit() {
     let mut ev = [release(to, Modifiers::default())];
     h.handle_events(&mut ev, &mut sim, &camera, &mut [&mut s1]);
     assert_eq!(h.holding(), None);
-    assert!(h.events[0].grab.is_some_and(|g| g.node == node));
+    assert!(h.events[0].grab.is_some_and(|g| g.node == Some(node)));
     assert!(h
         .events
         .last()
         .unwrap()
         .release
-        .is_some_and(|r| r.node == node));
+        .is_some_and(|r| r.node == Some(node)));
     // A right drag is the orbit control's (as its left drag): the hands leave it unhandled.
     let mut ev = [motion(MouseButton::Right, to)];
     h.handle_events(&mut ev, &mut sim, &camera, &mut [&mut s1]);
@@ -333,4 +334,97 @@ fn a_left_drag_on_the_net_pulls_it_and_right_drags_orbit() {
     h.handle_events(&mut ev, &mut sim, &camera, &mut [&mut s1]);
     assert_eq!(h.holding(), None);
     assert!(matches!(ev[1], Event::MouseMotion { handled: false, .. }));
+}
+
+#[test]
+fn a_press_on_the_ball_grabs_the_ball_and_between_nodes_the_point_and_both_replay() {
+    // The ball at rest 200 units in front of the net: a press on its image grabs it (not the
+    // net behind), a drag pulls it, and the saved events replay the run bit for bit.
+    let scene = Scene::from_toml_with(
+        Scene::builtin_text("goal").unwrap(),
+        &["ball.velocity=[0,0,0]".to_string()],
+    )
+    .unwrap();
+    let mut sim = Simulation::new(&scene).unwrap();
+    // From the ball's side of the net (the default camera looks from behind the goal, where
+    // the net hides the ball: a press there grabs the net, as the next assertion shows).
+    let behind = default_camera(&scene, &sim);
+    let ball_px = px_of(&behind, vec3(0.0, 0.0, 200.0));
+    assert!(matches!(
+        hands::pick_hold(&behind, goal(&mut sim), ball_px),
+        Some(Hold::Node(_) | Hold::Point { .. })
+    ));
+    let vp = scene_viewport(Viewport::new_at_origo(1280, 720), 330);
+    let camera =
+        deforma_viewer::camera::camera(vp, vec3(250.0, 150.0, 1100.0), vec3(0.0, 0.0, 0.0), 2e4);
+    let mut s1 = scene.clone();
+    let mut h = Hands::default();
+    let ball_px = px_of(&camera, vec3(0.0, 0.0, 200.0));
+    assert_eq!(
+        hands::pick_hold(&camera, goal(&mut sim), ball_px),
+        Some(Hold::Ball)
+    );
+    let to = PhysicalPoint {
+        x: ball_px.x,
+        y: ball_px.y + 60.0,
+    };
+    let mut ev = [
+        press(ball_px, Modifiers::default()),
+        motion(MouseButton::Left, to),
+    ];
+    h.handle_events(&mut ev, &mut sim, &camera, &mut [&mut s1]);
+    let ball = goal(&mut sim).ball_index();
+    assert_eq!(h.holding(), Some(ball));
+    assert_eq!(h.held(), Some(Hold::Ball));
+    run(&mut sim, 300);
+    let y = goal(&mut sim).ball_position()[1];
+    assert!(y > 20.0, "the ball followed the cursor up: y = {y}");
+    let mut ev = [release(to, Modifiers::default())];
+    h.handle_events(&mut ev, &mut sim, &camera, &mut [&mut s1]);
+    assert!(h.events[0].grab.is_some_and(|g| g.ball));
+    assert!(h.events.last().unwrap().release.is_some_and(|r| r.ball));
+    run(&mut sim, 100);
+
+    // In the middle of the cell of nodes (3..=4, 4..=5), over 20 pixels from each (beyond the
+    // pick radius): the point of the triangle under the cursor, its three corners weighted.
+    let between = px_of(&camera, vec3(-240.0, -100.0, 0.0));
+    let hold = hands::pick_hold(&camera, goal(&mut sim), between);
+    let Some(Hold::Point { nodes, weights }) = hold else {
+        panic!("a point of the net: {hold:?}");
+    };
+    assert!(
+        nodes
+            .iter()
+            .all(|&[i, j]| (3..=4).contains(&i) && (4..=5).contains(&j)),
+        "{nodes:?}"
+    );
+    assert!((weights.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+    assert!(weights.iter().all(|&w| w > 0.0), "{weights:?}");
+    let to = PhysicalPoint {
+        x: between.x,
+        y: between.y - 50.0,
+    };
+    let mut ev = [
+        press(between, Modifiers::default()),
+        motion(MouseButton::Left, to),
+    ];
+    h.handle_events(&mut ev, &mut sim, &camera, &mut [&mut s1]);
+    assert_eq!(h.held(), hold);
+    run(&mut sim, 200);
+    let mut ev = [release(to, Modifiers::default())];
+    h.handle_events(&mut ev, &mut sim, &camera, &mut [&mut s1]);
+    assert!(h
+        .events
+        .iter()
+        .any(|e| e.grab.is_some_and(|g| g.nodes == Some(nodes))));
+    run(&mut sim, 100);
+
+    // The saved scene, run headless, is the viewer's run.
+    let saved = saved(&scene, &h);
+    let mut replay = GoalSim::new(&saved).unwrap();
+    let g = goal(&mut sim);
+    while replay.steps() < g.steps() {
+        replay.step().unwrap();
+    }
+    assert_eq!(replay.state(), g.state());
 }

@@ -8,9 +8,16 @@
 //! at = 0.5                                             # seconds
 //! cut = { from = [-500.0, 0.0, 0.0], to = [500.0, 0.0, 0.0] }
 //! # or: grab = { node = [i, j], to = [x, y, z] }       held until a release of the node
-//! #     release = { node = [i, j] }
+//! #     grab = { nodes = [[i, j], [i, j], [i, j]], weights = [a, b, c], to = [x, y, z] }
+//! #                                                    a point of a triangle of the net
+//! #     grab = { ball = true, to = [x, y, z] }         the ball
+//! #     release = { node = [i, j] }   /   release = { ball = true }
 //! #     pin = [i, j]   /   unpin = [i, j]
 //! ```
+//!
+//! A grab holds what it names — a node, the point of weights `a, b, c` (≥ 0, summing to 1)
+//! between three nodes, or the ball — and pulls it towards `to` until a release names the node
+//! (any of a point's three) or the ball; a later grab of the same particle moves its target.
 //!
 //! A cut removes every live spring whose present segment crosses the segment from–to, both
 //! seen along the net's rest normal (z) (a stroke that only touches a spring, at a node or
@@ -31,22 +38,97 @@ pub struct Cut {
     pub to: [f64; 3],
 }
 
-/// A grab: the node is pulled towards `to` until it is released.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// What a hand holds: a node, a point of a triangle of the net, or the ball.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Hold {
+    /// The node `[i, j]`.
+    Node([usize; 2]),
+    /// The point of barycentric `weights` (≥ 0, summing to 1) between three nodes.
+    Point {
+        /// The triangle's corners `[i, j]`.
+        nodes: [[usize; 2]; 3],
+        /// Their weights.
+        weights: [f64; 3],
+    },
+    /// The ball.
+    Ball,
+}
+
+/// A grab: what it holds (exactly one of `node`, `nodes` with `weights`, `ball = true`) is
+/// pulled towards `to` until it is released.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GrabAt {
     /// The grabbed node `[i, j]`.
-    pub node: [usize; 2],
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub node: Option<[usize; 2]>,
+    /// The corners `[i, j]` of the triangle a grabbed point lies in …
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nodes: Option<[[usize; 2]; 3]>,
+    /// … and the point's barycentric weights in it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weights: Option<[f64; 3]>,
+    /// Whether the ball is grabbed.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub ball: bool,
     /// Where it is pulled to, units.
     pub to: [f64; 3],
 }
 
-/// A release of a grabbed node.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+impl GrabAt {
+    /// A grab of `hold` towards `to`.
+    #[must_use]
+    pub fn of(hold: Hold, to: [f64; 3]) -> GrabAt {
+        let mut g = GrabAt {
+            to,
+            ..GrabAt::default()
+        };
+        match hold {
+            Hold::Node(n) => g.node = Some(n),
+            Hold::Point { nodes, weights } => {
+                g.nodes = Some(nodes);
+                g.weights = Some(weights);
+            }
+            Hold::Ball => g.ball = true,
+        }
+        g
+    }
+
+    /// What it holds, if it names exactly one thing (a node, a point with both its nodes and
+    /// its weights, or the ball).
+    #[must_use]
+    pub fn hold(&self) -> Option<Hold> {
+        match (self.node, self.nodes, self.weights, self.ball) {
+            (Some(n), None, None, false) => Some(Hold::Node(n)),
+            (None, Some(nodes), Some(weights), false) => Some(Hold::Point { nodes, weights }),
+            (None, None, None, true) => Some(Hold::Ball),
+            _ => None,
+        }
+    }
+}
+
+/// A release: of the grab that holds a node (`node`), or the ball (`ball = true`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Release {
-    /// The node `[i, j]` let go.
-    pub node: [usize; 2],
+    /// The node `[i, j]` let go (the grab holding it, alone or as a corner of a point).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub node: Option<[usize; 2]>,
+    /// Whether the ball is let go.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub ball: bool,
+}
+
+impl Release {
+    /// What it lets go: a node or the ball, if it names exactly one.
+    #[must_use]
+    pub fn hold(&self) -> Option<Hold> {
+        match (self.node, self.ball) {
+            (Some(n), false) => Some(Hold::Node(n)),
+            (None, true) => Some(Hold::Ball),
+            _ => None,
+        }
+    }
 }
 
 /// One `[[events]]` entry: a time and exactly one action.
@@ -80,7 +162,7 @@ pub enum Action {
     /// See [`GrabAt`].
     Grab(GrabAt),
     /// See [`Release`].
-    Release([usize; 2]),
+    Release(Release),
     /// Pin the node.
     Pin([usize; 2]),
     /// Unpin the node.
@@ -94,7 +176,7 @@ impl Event {
         let all = [
             self.cut.map(Action::Cut),
             self.grab.map(Action::Grab),
-            self.release.map(|r| Action::Release(r.node)),
+            self.release.map(Action::Release),
             self.pin.map(Action::Pin),
             self.unpin.map(Action::Unpin),
         ];
@@ -108,7 +190,8 @@ impl Event {
 
 /// The actions an event may have, for messages.
 const ACTIONS: &str =
-    "cut = {from, to}, grab = {node, to}, release = {node}, pin = [i, j] or unpin = [i, j]";
+    "cut = {from, to}, grab = {node, to} (or {nodes, weights, to}, or {ball = true, to}), \
+     release = {node} (or {ball = true}), pin = [i, j] or unpin = [i, j]";
 
 /// Checks a scene's events against its net (`nodes`) and its length (`duration`, s): exactly
 /// one action each, times in [0, duration], nodes on the net, finite points. A message names
@@ -148,15 +231,56 @@ pub fn validate(events: &[Event], nodes: [u32; 2], duration: f64) -> Result<(), 
                 point("cut.to", c.to)?;
             }
             Action::Grab(g) => {
-                node("grab.node", g.node)?;
+                match g.hold() {
+                    Some(Hold::Node(n)) => node("grab.node", n)?,
+                    Some(Hold::Point { nodes, weights }) => {
+                        for (c, &n) in nodes.iter().enumerate() {
+                            node(&format!("grab.nodes.{c}"), n)?;
+                        }
+                        check_weights(&key("grab.weights"), weights)?;
+                    }
+                    Some(Hold::Ball) => {}
+                    None => {
+                        return Err(SceneError::invalid(
+                            &key("grab"),
+                            "(what it holds)",
+                            "exactly one of node = [i, j], nodes = [[i, j], [i, j], [i, j]] \
+                             with weights = [a, b, c], or ball = true",
+                        ))
+                    }
+                }
                 point("grab.to", g.to)?;
             }
-            Action::Release(n) => node("release.node", n)?,
+            Action::Release(r) => match r.hold() {
+                Some(Hold::Node(n)) => node("release.node", n)?,
+                Some(_) => {}
+                None => {
+                    return Err(SceneError::invalid(
+                        &key("release"),
+                        "(what it lets go)",
+                        "exactly one of node = [i, j] or ball = true",
+                    ))
+                }
+            },
             Action::Pin(n) => node("pin", n)?,
             Action::Unpin(n) => node("unpin", n)?,
         }
     }
     Ok(())
+}
+
+/// Checks a grabbed point's barycentric weights: finite, ≥ 0, summing to 1 (within 1e-9).
+pub fn check_weights(key: &str, w: [f64; 3]) -> Result<(), SceneError> {
+    let sum: f64 = w.iter().sum();
+    if w.iter().all(|v| v.is_finite() && *v >= 0.0) && (sum - 1.0).abs() <= 1e-9 {
+        Ok(())
+    } else {
+        Err(SceneError::invalid(
+            key,
+            format!("[{}, {}, {}]", num(w[0]), num(w[1]), num(w[2])),
+            "three finite weights >= 0 that sum to 1",
+        ))
+    }
 }
 
 /// Whether the segments p0–p1 and q0–q1 of the plane cross properly: each one's ends lie
@@ -245,13 +369,67 @@ mod tests {
         assert!(e.starts_with("events.0.pin = [20, 0]"), "{e}");
         let nan = Event {
             pin: None,
-            grab: Some(GrabAt {
-                node: [0, 0],
-                to: [f64::NAN, 0.0, 0.0],
-            }),
-            ..ok
+            grab: Some(GrabAt::of(Hold::Node([0, 0]), [f64::NAN, 0.0, 0.0])),
+            ..ok.clone()
         };
         let e = validate(&[nan], [20, 20], 3.0).unwrap_err().to_string();
         assert!(e.starts_with("events.0.grab.to"), "{e}");
+        // A point of a triangle: its corners on the net, its weights a partition of one.
+        let point = |nodes, weights| Event {
+            pin: None,
+            grab: Some(GrabAt::of(Hold::Point { nodes, weights }, [0.0; 3])),
+            ..ok.clone()
+        };
+        let tri = [[0, 0], [1, 0], [1, 1]];
+        assert!(validate(&[point(tri, [0.2, 0.3, 0.5])], [20, 20], 3.0).is_ok());
+        for (w, why) in [
+            ([0.2, 0.3, 0.6], "sum 1.1"),
+            ([-0.1, 0.6, 0.5], "negative"),
+            ([f64::NAN, 0.5, 0.5], "NaN"),
+        ] {
+            let e = validate(&[point(tri, w)], [20, 20], 3.0)
+                .unwrap_err()
+                .to_string();
+            assert!(e.starts_with("events.0.grab.weights"), "{why}: {e}");
+        }
+        let e = validate(
+            &[point([[0, 0], [1, 0], [1, 20]], [0.2, 0.3, 0.5])],
+            [20, 20],
+            3.0,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.starts_with("events.0.grab.nodes.2 = [1, 20]"), "{e}");
+        // Exactly one thing held.
+        let both = Event {
+            pin: None,
+            grab: Some(GrabAt {
+                ball: true,
+                ..GrabAt::of(Hold::Node([0, 0]), [0.0; 3])
+            }),
+            ..ok.clone()
+        };
+        let e = validate(&[both], [20, 20], 3.0).unwrap_err().to_string();
+        assert!(e.starts_with("events.0.grab"), "{e}");
+        let half = Event {
+            pin: None,
+            grab: Some(GrabAt {
+                nodes: Some(tri),
+                to: [0.0; 3],
+                ..GrabAt::default()
+            }),
+            ..ok.clone()
+        };
+        assert!(
+            validate(&[half], [20, 20], 3.0).is_err(),
+            "nodes without weights"
+        );
+        let nothing = Event {
+            pin: None,
+            release: Some(Release::default()),
+            ..ok
+        };
+        let e = validate(&[nothing], [20, 20], 3.0).unwrap_err().to_string();
+        assert!(e.starts_with("events.0.release"), "{e}");
     }
 }

@@ -1,6 +1,6 @@
 //! Hands on the net (grab, cut, pin), as the viewer's tools and a scene's `[[events]]` do it.
 
-use deforma::events::{Cut, Event, GrabAt};
+use deforma::events::{Cut, Event, GrabAt, Hold};
 use deforma::scene::Scene;
 use deforma::GoalSim;
 
@@ -165,10 +165,7 @@ fn scene_events_do_what_the_calls_do() {
             by_hand
                 .apply(&Event {
                     at: 0.1,
-                    grab: Some(GrabAt {
-                        node: [4, 3],
-                        to: [0.0, 0.0, 80.0],
-                    }),
+                    grab: Some(GrabAt::of(Hold::Node([4, 3]), [0.0, 0.0, 80.0])),
                     ..Event::default()
                 })
                 .unwrap();
@@ -266,4 +263,132 @@ fn a_hand_can_hold_the_ball_on_every_integrator_path() {
         }
         assert_eq!(s.ball_velocity().map(f64::to_bits), v, "{path}");
     }
+}
+
+#[test]
+fn a_grabbed_ball_follows_the_critically_damped_pull() {
+    // The ball alone (far from the net, no gravity, at rest), held 100 units below a target:
+    // the grab is a spring of ω = 40 rad/s, critically damped, on the ball's mass, so its
+    // offset is u(t) = u0 (1 + ω t) e^(−ω t). dt = 0.1 ms: ω dt = 0.004, and symplectic Euler's
+    // error is of order ω dt u0 = 0.4 units; the tolerance is 2.5 times that.
+    let mut s = goal(&[
+        "ball.distance=1e4",
+        "ball.velocity=[0,0,0]",
+        "sim.dt=0.0001",
+    ]);
+    let b = s.ball_index();
+    let start = s.ball_position();
+    let target = [start[0], start[1] + 100.0, start[2]];
+    let parts = s.held("grab", Hold::Ball).unwrap();
+    assert_eq!(parts, vec![(b, 1.0)]);
+    s.grab(parts, target).unwrap();
+    let omega = 40.0f64;
+    for (steps, t) in [(500u64, 0.05), (1000, 0.1), (2000, 0.2)] {
+        while s.steps() < steps {
+            s.step().unwrap();
+        }
+        let want = -100.0 * (1.0 + omega * t) * (-omega * t).exp();
+        let got = s.ball_position()[1] - target[1];
+        assert!(
+            (got - want).abs() < 1.0,
+            "t = {t}: offset {got:.3}, the critically damped spring's {want:.3}"
+        );
+        assert!(s.ball_position()[0] == start[0] && s.ball_position()[2] == start[2]);
+    }
+    // Let go: the ball keeps the velocity it has (no force on it any more).
+    assert!(s.release(b));
+    let v = s.ball_velocity();
+    for _ in 0..100 {
+        s.step().unwrap();
+    }
+    assert_eq!(s.ball_velocity(), v, "a released ball coasts");
+}
+
+#[test]
+fn a_point_grab_pulls_the_weighted_point_to_its_target() {
+    // A soft net, a point of the triangle (10, 10), (11, 10), (11, 11) at weights 0.2, 0.3,
+    // 0.5, pulled 100 units out of the plane: the weighted point reaches the target, and each
+    // corner moves out of the plane by a share that grows with its weight.
+    let mut s = goal(&[
+        "net.stiffness=0.01",
+        "net.damping=0.01",
+        "ball.distance=1e6",
+    ]);
+    let nodes = [[10, 10], [11, 10], [11, 11]];
+    let weights = [0.2, 0.3, 0.5];
+    let parts = s.held("grab", Hold::Point { nodes, weights }).unwrap();
+    let ps: Vec<usize> = parts.iter().map(|p| p.0).collect();
+    assert_eq!(ps, vec![210, 211, 231]);
+    let point = |s: &GoalSim| {
+        let mut g = [0.0; 3];
+        for &(p, w) in &parts {
+            let x = s.state().position(p);
+            for a in 0..3 {
+                g[a] += w * x[a];
+            }
+        }
+        g
+    };
+    let g0 = point(&s);
+    let target = [g0[0], g0[1], 100.0];
+    s.grab(parts.clone(), target).unwrap();
+    let mut reached = false;
+    for _ in 0..3000 {
+        s.step().unwrap();
+        let g = point(&s);
+        let d =
+            ((g[0] - target[0]).powi(2) + (g[1] - target[1]).powi(2) + (g[2] - target[2]).powi(2))
+                .sqrt();
+        if d < 1.0 {
+            reached = true;
+            break;
+        }
+    }
+    assert!(reached, "the weighted point comes within 1 % of its target");
+    let z: Vec<f64> = ps.iter().map(|&p| s.state().position(p)[2]).collect();
+    assert!(
+        z[0] < z[1] && z[1] < z[2],
+        "out of the plane by weight: {z:?}"
+    );
+}
+
+#[test]
+fn point_and_ball_grabs_as_events_are_the_calls() {
+    // The same grabs written as events and made by calls give the same run, bit for bit.
+    let text = format!(
+        "{}\n[[events]]\nat = 0.1\ngrab = {{ nodes = [[4, 3], [5, 3], [5, 4]], weights = [0.25, 0.25, 0.5], to = [0.0, 0.0, 60.0] }}\n\
+         [[events]]\nat = 0.05\ngrab = {{ ball = true, to = [0.0, 100.0, 150.0] }}\n\
+         [[events]]\nat = 0.3\nrelease = {{ node = [5, 3] }}\n\
+         [[events]]\nat = 0.4\nrelease = {{ ball = true }}\n",
+        Scene::builtin_text("goal").unwrap()
+    );
+    let scene = Scene::from_toml(&text).unwrap();
+    assert_eq!(scene.events.len(), 4);
+    assert_eq!(Scene::from_toml(&scene.to_toml_string()).unwrap(), scene);
+    let mut by_scene = GoalSim::new(&scene).unwrap();
+    let mut by_hand = GoalSim::new(&Scene::builtin("goal").unwrap()).unwrap();
+    let ball = by_hand.ball_index();
+    for k in 0..600u64 {
+        if k == 50 {
+            by_hand
+                .grab(vec![(ball, 1.0)], [0.0, 100.0, 150.0])
+                .unwrap();
+        }
+        if k == 100 {
+            by_hand
+                .grab(vec![(64, 0.25), (65, 0.25), (85, 0.5)], [0.0, 0.0, 60.0])
+                .unwrap();
+        }
+        if k == 300 {
+            assert!(by_hand.release(65));
+        }
+        if k == 400 {
+            assert!(by_hand.release(ball));
+        }
+        by_scene.step().unwrap();
+        by_hand.step().unwrap();
+        assert_eq!(by_scene.state(), by_hand.state(), "step {k}");
+    }
+    // The ball was held: it did not fly on at −500 units/s.
+    assert!(by_scene.ball_position()[1] > 50.0);
 }

@@ -4,7 +4,7 @@
 
 use super::GoalSim;
 use crate::error::SceneError;
-use crate::events::{segments_cross, Action, Event};
+use crate::events::{segments_cross, Action, Event, Hold};
 use crate::forces::{Extra, Grab};
 
 impl GoalSim {
@@ -19,6 +19,23 @@ impl GoalSim {
                 format!("[{i}, {j}]"),
                 &format!("a node of the net: i < {nx} and j < {ny}"),
             ))
+        }
+    }
+
+    /// The particles (with their weights) of what a hand holds: a node, a point of a triangle
+    /// (its three corners), or the ball. `what` names the event's field in messages.
+    pub fn held(&self, what: &str, hold: Hold) -> Result<Vec<(usize, f64)>, SceneError> {
+        match hold {
+            Hold::Node(n) => Ok(vec![(self.node(&format!("{what}.node"), n)?, 1.0)]),
+            Hold::Point { nodes, weights } => {
+                crate::events::check_weights(&format!("{what}.weights"), weights)?;
+                let mut out = Vec::with_capacity(3);
+                for (c, (&n, &w)) in nodes.iter().zip(&weights).enumerate() {
+                    out.push((self.node(&format!("{what}.nodes.{c}"), n)?, w));
+                }
+                Ok(out)
+            }
+            Hold::Ball => Ok(vec![(self.ball_index(), 1.0)]),
         }
     }
 
@@ -169,11 +186,25 @@ impl GoalSim {
                 self.cut_along(c.from, c.to)?;
             }
             Action::Grab(g) => {
-                let p = self.node("grab.node", g.node)?;
-                self.grab(vec![(p, 1.0)], g.to)?;
+                let Some(hold) = g.hold() else {
+                    return Err(SceneError::invalid(
+                        "grab",
+                        "(what it holds)",
+                        "exactly one of node, nodes with weights, or ball = true",
+                    ));
+                };
+                let particles = self.held("grab", hold)?;
+                self.grab(particles, g.to)?;
             }
-            Action::Release(node) => {
-                let p = self.node("release.node", node)?;
+            Action::Release(r) => {
+                let Some(hold) = r.hold() else {
+                    return Err(SceneError::invalid(
+                        "release",
+                        "(what it lets go)",
+                        "exactly one of node or ball = true",
+                    ));
+                };
+                let p = self.held("release", hold)?[0].0;
                 self.release(p);
             }
             Action::Pin(node) => {
