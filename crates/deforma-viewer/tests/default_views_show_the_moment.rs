@@ -219,6 +219,10 @@ fn shoot_640(scene: &str, frames: u32) -> (deforma_viewer::image::Rgb, serde_jso
 #[test]
 fn the_viewers_pictures_at_640x360_show_the_net_whole_and_the_beach_ball() {
     if !xvfb() {
+        assert!(
+            !std::env::var("CI").is_ok_and(|v| v == "true"),
+            "CI=true and xvfb-run is not installed (.ci/run installs it)"
+        );
         println!("SKIPPED the_viewers_pictures_at_640x360_show_the_net_whole_and_the_beach_ball: xvfb-run is not installed");
         return;
     }

@@ -43,6 +43,10 @@ fn screenshot(args: &[&str], name: &str) -> String {
 #[test]
 fn screenshot_prints_one_short_line() {
     if !xvfb() {
+        assert!(
+            !std::env::var("CI").is_ok_and(|v| v == "true"),
+            "CI=true and xvfb-run is not installed (.ci/run installs it)"
+        );
         println!("SKIPPED screenshot_prints_one_short_line: xvfb-run is not installed");
         return;
     }
