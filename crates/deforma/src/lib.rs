@@ -37,6 +37,7 @@ pub mod par;
 pub mod scene;
 pub mod sea;
 pub mod sim;
+pub mod study;
 pub mod term;
 pub mod waves;
 

@@ -4,7 +4,7 @@
 
 use deforma::scene::Layout;
 
-use super::result::{fmt_num, Row, StudyResult, Value};
+use deforma::study::{fmt_num, Row, StudyResult, Value};
 
 /// The verdicts: one line per report item, one line per row.
 pub struct Claims {

@@ -4,10 +4,9 @@
 //! report's claims (SPEC.md, "What the report observed") against the rows.
 
 mod claims;
-mod defs;
+mod help;
 mod plot;
 mod report;
-mod result;
 mod runs;
 
 use std::path::PathBuf;
@@ -20,10 +19,9 @@ use crate::error::Failure;
 use crate::load::load_scene;
 use crate::output::{Entry, OutputSet};
 
-pub use defs::help;
-use defs::{assignments, split_values, STUDIES};
+use deforma::study::{assignments, split_values, StudyResult, Value, MEASURED, STUDIES};
+pub use help::help;
 use report::{csv, report_md, table_text};
-use result::{StudyResult, Value, MEASURED};
 
 /// The most values a study sweeps.
 pub const MAX_VALUES: usize = 1000;
@@ -157,7 +155,7 @@ pub fn study(args: &StudyArgs) -> Result<(), Failure> {
     let mut items = Vec::with_capacity(values.len());
     for v in &values {
         let (value, extra) = match def {
-            Some(d) => assignments(d, v, &base)?,
+            Some(d) => assignments(d, v, &base).map_err(|e| Failure::Input(e.0))?,
             None => {
                 let value = match parse_value(v) {
                     toml::Value::Integer(i) => Value::Num(i as f64),

@@ -7,7 +7,7 @@ use std::sync::Once;
 use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle};
 
-use super::result::{StudyResult, MEASURED};
+use deforma::study::{StudyResult, MEASURED};
 
 /// DejaVu Sans, from Debian's fonts-dejavu-core (Bitstream Vera licence).
 static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");

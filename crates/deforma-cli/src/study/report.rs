@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 
 use super::claims;
-use super::result::{Row, StudyResult};
+use deforma::study::{Row, StudyResult};
 
 fn opt<T: std::fmt::Display>(x: Option<T>) -> String {
     x.map(|v| v.to_string()).unwrap_or_default()

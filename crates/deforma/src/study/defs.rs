@@ -1,12 +1,9 @@
 //! The named studies (their keys, default values and fixed overrides), and how a value of
 //! `--values` becomes scene overrides.
 
-use std::fmt::Write as _;
-
-use deforma::scene::{Integrator, Layout, Scene};
-
 use super::result::Value;
-use crate::error::Failure;
+use super::StudyError;
+use crate::scene::{Integrator, Layout, Scene};
 
 /// How a named study turns one value into scene overrides.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -160,33 +157,6 @@ impl StudyDef {
     }
 }
 
-/// The text after `deforma study --help`: the named studies and their defaults.
-pub fn help() -> String {
-    let mut s = String::from("Named studies (default values; overrides every run gets):\n");
-    for d in STUDIES {
-        let fixed = if d.fixed.is_empty() {
-            String::new()
-        } else {
-            format!(" [--set {}]", d.fixed.join(" --set "))
-        };
-        let _ = writeln!(
-            s,
-            "  {:<12} {} = {}{fixed}",
-            d.name,
-            d.key,
-            d.defaults.join(",")
-        );
-        let _ = writeln!(s, "               {}", d.about);
-    }
-    s.push_str(
-        "\nEach row: outcome (bounced | caught | passed_through | not_reached | error), max deflection (units), \
-         max contact springs at once, springs broken, rest time (s; none if the net never rests).\n\
-         Examples:\n  deforma study ball-speed\n  deforma study damping --values 0,2,8 --out damping\n  \
-         deforma study --key contact.stiffness --values 100,500,2000 --json\n",
-    );
-    s
-}
-
 /// Splits `--values` at commas outside brackets and braces.
 pub fn split_values(s: &str) -> Vec<String> {
     let mut out = Vec::new();
@@ -209,14 +179,14 @@ pub fn split_values(s: &str) -> Vec<String> {
     out
 }
 
-fn number(study: &str, v: &str, what: &str) -> Result<f64, Failure> {
+fn number(study: &str, v: &str, what: &str) -> Result<f64, StudyError> {
     let x: f64 = v.parse().map_err(|_| {
-        Failure::Input(format!(
+        StudyError(format!(
             "--values {v}: study {study} takes {what}; `{v}` is not a number"
         ))
     })?;
     if !x.is_finite() {
-        return Err(Failure::Input(format!(
+        return Err(StudyError(format!(
             "--values {v}: study {study} takes {what}, finite"
         )));
     }
@@ -224,13 +194,17 @@ fn number(study: &str, v: &str, what: &str) -> Result<f64, Failure> {
 }
 
 /// The overrides of one value of a named study, and the value as reported.
-pub fn assignments(def: &StudyDef, v: &str, base: &Scene) -> Result<(Value, Vec<String>), Failure> {
+pub fn assignments(
+    def: &StudyDef,
+    v: &str,
+    base: &Scene,
+) -> Result<(Value, Vec<String>), StudyError> {
     let (name, key) = (def.name, def.key);
     match def.sweep {
         Sweep::Speed => {
             let x = number(name, v, "speeds >= 0 in units/s")?;
             if x < 0.0 {
-                return Err(Failure::Input(format!(
+                return Err(StudyError(format!(
                     "--values {v}: study {name} takes speeds >= 0 in units/s (the ball flies straight at the net)"
                 )));
             }
@@ -252,7 +226,7 @@ pub fn assignments(def: &StudyDef, v: &str, base: &Scene) -> Result<(Value, Vec<
                 } else {
                     ">= 0"
                 };
-                return Err(Failure::Input(format!(
+                return Err(StudyError(format!(
                     "--values {v}: study {name} sweeps {key}, which must be {rule}"
                 )));
             }
@@ -261,7 +235,7 @@ pub fn assignments(def: &StudyDef, v: &str, base: &Scene) -> Result<(Value, Vec<
         Sweep::Radius => {
             let x = number(name, v, "radii > 0")?;
             if x <= 0.0 {
-                return Err(Failure::Input(format!(
+                return Err(StudyError(format!(
                     "--values {v}: study {name} takes radii > 0"
                 )));
             }
@@ -276,7 +250,7 @@ pub fn assignments(def: &StudyDef, v: &str, base: &Scene) -> Result<(Value, Vec<
         }
         Sweep::Nodes => {
             let n: u32 = v.parse().ok().filter(|&n| n >= 2).ok_or_else(|| {
-                Failure::Input(format!(
+                StudyError(format!(
                     "--values {v}: study {name} takes whole numbers of nodes per side >= 2 (the net is n x n)"
                 ))
             })?;
@@ -295,7 +269,7 @@ pub fn assignments(def: &StudyDef, v: &str, base: &Scene) -> Result<(Value, Vec<
         Sweep::Layout => {
             if Layout::from_name(v).is_none() {
                 let all: Vec<&str> = Layout::ALL.iter().map(|l| l.name()).collect();
-                return Err(Failure::Input(format!(
+                return Err(StudyError(format!(
                     "--values {v}: study {name} takes layouts: {}",
                     all.join(", ")
                 )));
@@ -305,7 +279,7 @@ pub fn assignments(def: &StudyDef, v: &str, base: &Scene) -> Result<(Value, Vec<
         Sweep::Integrator => {
             if !Integrator::ALL.iter().any(|i| i.name() == v) {
                 let all: Vec<&str> = Integrator::ALL.iter().map(|i| i.name()).collect();
-                return Err(Failure::Input(format!(
+                return Err(StudyError(format!(
                     "--values {v}: study {name} takes integrators: {}",
                     all.join(", ")
                 )));

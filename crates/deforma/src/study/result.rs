@@ -1,8 +1,9 @@
 //! A study's result: one row per swept value. The leaf every other part of a study reads
 //! (the runs fill it, the report, the claims and the plots read it).
 
-use deforma::scene::{Integrator, Layout};
 use serde::Serialize;
+
+use crate::scene::{Integrator, Layout};
 
 /// A swept value as it appears in outputs.
 #[derive(Debug, Clone, PartialEq)]
@@ -19,14 +20,6 @@ impl Value {
         match self {
             Value::Num(x) => fmt_num(*x),
             Value::Text(t) => t.clone(),
-        }
-    }
-    fn json(&self) -> serde_json::Value {
-        match self {
-            Value::Num(x) => serde_json::Number::from_f64(*x)
-                .map(serde_json::Value::Number)
-                .unwrap_or(serde_json::Value::Null),
-            Value::Text(t) => serde_json::Value::String(t.clone()),
         }
     }
     /// The number, if it is one.
@@ -51,7 +44,6 @@ pub fn fmt_num(x: f64) -> String {
 #[derive(Debug, Clone, Serialize)]
 pub struct Row {
     /// The swept value.
-    #[serde(serialize_with = "ser_value")]
     pub value: Value,
     /// bounced | caught | passed_through | not_reached | error (see `deforma::goal::Outcome`).
     pub outcome: String,
@@ -85,8 +77,15 @@ pub struct Facts {
     pub integrator: Option<Integrator>,
 }
 
-fn ser_value<S: serde::Serializer>(v: &Value, s: S) -> Result<S::Ok, S::Error> {
-    v.json().serialize(s)
+/// A number as a JSON number (a non-finite one as `null`, as JSON has none), text as a string.
+impl Serialize for Value {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Value::Num(x) if x.is_finite() => s.serialize_f64(*x),
+            Value::Num(_) => s.serialize_none(),
+            Value::Text(t) => s.serialize_str(t),
+        }
+    }
 }
 
 /// A study's full result.
