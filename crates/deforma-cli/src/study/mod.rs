@@ -1,45 +1,60 @@
 //! `deforma study`: the report's "Variando parámetros" as a command. A study runs one scene once
-//! per value of a swept key, all runs in parallel (rayon over runs), and reports one row per
-//! value; `--out` adds CSV, JSON, one plot per measured column and a `report.md` that checks the
-//! report's claims (SPEC.md, "What the report observed") against the rows.
+//! per value of a swept key (or per point of the cartesian product of several keys' values), all
+//! runs in parallel (rayon over runs), and reports one row per run; `--out` adds CSV, JSON, one
+//! plot per measured column and a `report.md` that checks the report's claims (SPEC.md, "What
+//! the report observed") against the rows.
+//!
+//! A study can be cut into shards (`--shard I/N`, or a Slurm job array's variables), each run
+//! anywhere, and `deforma study merge` puts their rows back into the files the whole study
+//! writes, byte for byte (`shard.rs`).
 
 mod claims;
 mod help;
+mod plan;
 mod plot;
 mod report;
 mod runs;
+mod shard;
 
 use std::path::PathBuf;
 use std::time::Instant;
 
-use clap::Args;
-use deforma::scene::{parse_value, SceneKind};
+use clap::{Args, Subcommand};
 
 use crate::error::Failure;
-use crate::load::load_scene;
 use crate::output::{Entry, OutputSet};
 
-use deforma::study::{assignments, split_values, StudyResult, Value, MEASURED, STUDIES};
+use deforma::study::{StudyResult, MEASURED};
 pub use help::help;
 use report::{csv, report_md, table_text};
 
-/// The most values a study sweeps.
+/// The most values a study sweeps of one key.
 pub const MAX_VALUES: usize = 1000;
+
+/// The most runs of a study (the product of its keys' value counts).
+pub const MAX_RUNS: usize = 100_000;
 
 /// Arguments of `deforma study`.
 #[derive(Args, Debug, Clone)]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct StudyArgs {
+    /// `deforma study merge DIR... --out DIR`: the shards' rows into the whole study's files.
+    #[command(subcommand)]
+    pub command: Option<StudyCommand>,
     /// A named study (listed below); or sweep any key with --key. Without either, the studies
     /// are listed.
     #[arg(conflicts_with = "key")]
     pub name: Option<String>,
     /// Sweep this scene key instead of a named study: --key contact.stiffness --values 100,500,2000.
+    /// Given again with its own --values, the study runs every combination (the cartesian
+    /// product): --key net.stiffness --values 100,400 --key ball.mass --values 1,2 is 4 runs.
     #[arg(long)]
-    pub key: Option<String>,
+    pub key: Vec<String>,
     /// Comma-separated values, at most 1000 (TOML values; commas inside [..] belong to the
-    /// value). A named study has defaults; --key needs --values.
+    /// value), one --values for each --key in the same order. A named study has defaults;
+    /// --key needs --values.
     #[arg(long, value_name = "V1,V2,...")]
-    pub values: Option<String>,
+    pub values: Vec<String>,
     /// Built-in scene name or path to a TOML file (a goal-net scene).
     #[arg(long, default_value = "goal")]
     pub scene: String,
@@ -49,12 +64,26 @@ pub struct StudyArgs {
     /// Simulated seconds of each run, > 0 (overrides sim.duration; at most sim.dt × 1e9).
     #[arg(long)]
     pub duration: Option<f64>,
-    /// Write study.csv, study.json, a PNG plot per measured column and report.md here.
+    /// Run only shard I of N (1-based): runs k with k mod N = I - 1, so each run is in exactly
+    /// one shard. Needs --out (its rows go to DIR/shard.json for `deforma study merge`).
+    /// Without it, a Slurm array task's SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT are used.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Write study.csv, study.json, a PNG plot per measured column and report.md here (with
+    /// --shard: shard.json).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
+}
+
+/// The subcommands of `deforma study`.
+#[derive(Subcommand, Debug, Clone)]
+pub enum StudyCommand {
+    /// Merge the shards of one study (each DIR a `deforma study --shard I/N --out DIR`) into
+    /// study.csv, study.json, the plots and report.md, exactly as the whole study writes them.
+    Merge(shard::MergeArgs),
 }
 
 /// The files of `deforma study --out`.
@@ -71,107 +100,22 @@ fn entries() -> Vec<Entry> {
 
 /// `deforma study`.
 pub fn study(args: &StudyArgs) -> Result<(), Failure> {
-    if args.name.is_none() && args.key.is_none() {
+    if let Some(StudyCommand::Merge(m)) = &args.command {
+        return shard::merge(m);
+    }
+    if args.name.is_none() && args.key.is_empty() {
         print!("{}", help());
         return Ok(());
     }
-    let def = match &args.name {
-        Some(n) => Some(STUDIES.iter().find(|d| d.name == n).ok_or_else(|| {
-            let names: Vec<&str> = STUDIES.iter().map(|d| d.name).collect();
-            Failure::Input(format!(
-                "no study `{n}`: the studies are {} (or sweep any key with --key KEY --values V1,V2)",
-                names.join(", ")
-            ))
-        })?),
-        None => None,
-    };
-    let key = match (def, &args.key) {
-        (Some(d), _) => d.key.to_string(),
-        (None, Some(k)) => k.clone(),
-        (None, None) => return Err(Failure::Input("give a study name or --key KEY".into())),
-    };
-    let values: Vec<String> = match (&args.values, def) {
-        (Some(v), _) => split_values(v),
-        (None, Some(d)) => d.defaults.iter().map(|s| s.to_string()).collect(),
-        (None, None) => {
-            return Err(Failure::Input(format!(
-                "--key {key} needs --values V1,V2,... (e.g. --values 100,500,2000)"
-            )))
-        }
-    };
-    if values.len() > MAX_VALUES {
-        return Err(Failure::Input(format!(
-            "--values: {} values; a study runs at most {MAX_VALUES}",
-            values.len()
-        )));
+    let shard = shard::choice(args.shard.as_deref())?;
+    if shard.is_some() && args.out.is_none() {
+        return Err(Failure::Input(
+            "--shard: a shard writes its rows for `deforma study merge`; give --out DIR".into(),
+        ));
     }
-    if let Some(bad) = values.iter().find(|v| v.is_empty()) {
-        return Err(Failure::Input(format!(
-            "--values {}: an empty value {bad:?}; give comma-separated values, e.g. --values 100,500,2000",
-            args.values.clone().unwrap_or_default()
-        )));
-    }
-    if let Some(d) = args.duration {
-        if !(d.is_finite() && d > 0.0) {
-            return Err(Failure::Input(format!(
-                "--duration {d}: must be a finite number of seconds > 0"
-            )));
-        }
-    }
-    // The user may not --set what the study sweeps.
-    let swept: Vec<&str> = match def {
-        Some(d) => d.swept_keys(),
-        None => vec![key.as_str()],
-    };
-    for s in &args.set {
-        let k = s.split_once('=').map(|(k, _)| k.trim()).unwrap_or(s);
-        if swept.contains(&k) {
-            return Err(Failure::Input(format!(
-                "--set {s}: this study sweeps {}; choose its values with --values",
-                swept.join(", ")
-            )));
-        }
-    }
-    let mut sets: Vec<String> = def
-        .map(|d| d.fixed.iter().map(|s| s.to_string()).collect())
-        .unwrap_or_default();
-    sets.extend(args.set.iter().cloned());
-    if let Some(d) = args.duration {
-        sets.push(format!("sim.duration={d:?}"));
-    }
-    let base = load_scene(&args.scene, &sets).map_err(|e| match (e, args.duration) {
-        (Failure::Input(m), Some(d)) if m.contains("sim.duration") => {
-            Failure::Input(format!("--duration {}: {m}", deforma::scene::num(d)))
-        }
-        (e, _) => e,
-    })?;
-    if base.kind() != SceneKind::Goal {
-        return Err(Failure::Input(format!(
-            "--scene {}: a study runs goal-net scenes; this is a sea scene",
-            args.scene
-        )));
-    }
-    // Every value's scene is built and validated before anything runs.
-    let mut items = Vec::with_capacity(values.len());
-    for v in &values {
-        let (value, extra) = match def {
-            Some(d) => assignments(d, v, &base).map_err(|e| Failure::Input(e.0))?,
-            None => {
-                let value = match parse_value(v) {
-                    toml::Value::Integer(i) => Value::Num(i as f64),
-                    toml::Value::Float(x) => Value::Num(x),
-                    _ => Value::Text(v.clone()),
-                };
-                (value, vec![format!("{key}={v}")])
-            }
-        };
-        let mut all = sets.clone();
-        all.extend(extra);
-        let scene = load_scene(&args.scene, &all).map_err(|e| match e {
-            Failure::Input(m) => Failure::Input(format!("--values {v} (for {key}): {m}")),
-            other => other,
-        })?;
-        items.push((value, scene));
+    let plan = plan::plan(args)?;
+    if let Some((i, n)) = shard {
+        return shard::run_shard(args, &plan, i, n);
     }
     // The output folder is checked (nothing in the way) and staged before the runs.
     let staged = match &args.out {
@@ -179,35 +123,21 @@ pub fn study(args: &StudyArgs) -> Result<(), Failure> {
         None => None,
     };
     let start = Instant::now();
-    let rows = runs::run_all(&items);
+    let rows = runs::run_all(&plan.runs);
     let wall = start.elapsed().as_secs_f64();
     let result = StudyResult {
-        study: def
-            .map(|d| d.name.to_string())
-            .unwrap_or_else(|| key.clone()),
-        key: key.clone(),
-        axis: def
-            .map(|d| d.axis.to_string())
-            .unwrap_or_else(|| key.clone()),
-        scene: base.name.clone(),
-        sets: sets.clone(),
-        duration: base.sim.duration,
+        study: plan.study.clone(),
+        key: plan.key(),
+        keys: plan.result_keys(),
+        axis: plan.axis.clone(),
+        scene: plan.base.name.clone(),
+        sets: plan.sets.clone(),
+        duration: plan.base.sim.duration,
         rows,
     };
-    let json = serde_json::to_string(&result).expect("study serialises");
-    if let Some(mut out) = staged {
-        out.add("study.json", format!("{json}\n").as_bytes())?;
-        out.add("study.csv", csv(&result).as_bytes())?;
-        let plots = plot::study_plots(&result).map_err(Failure::Runtime)?;
-        let names: Vec<(String, String)> = plots
-            .iter()
-            .map(|p| (p.file.clone(), p.title.clone()))
-            .collect();
-        for p in plots {
-            out.add(&p.file, &p.png)?;
-        }
-        out.add("report.md", report_md(&result, &names).as_bytes())?;
-        out.commit()?;
+    let json = result_json(&result);
+    if let Some(out) = staged {
+        write_study(out, &result)?;
     }
     if args.json {
         println!("{json}");
@@ -222,4 +152,30 @@ pub fn study(args: &StudyArgs) -> Result<(), Failure> {
         }
     }
     Ok(())
+}
+
+/// The `--json` object and study.json's line.
+fn result_json(result: &StudyResult) -> String {
+    serde_json::to_string(result).expect("study serialises")
+}
+
+/// Writes a study's files (study.json, study.csv, the plots, report.md) into the staged
+/// output and moves them into place: the same bytes whether the rows come from one run of
+/// the whole study or from its shards.
+fn write_study(mut out: OutputSet, result: &StudyResult) -> Result<(), Failure> {
+    out.add(
+        "study.json",
+        format!("{}\n", result_json(result)).as_bytes(),
+    )?;
+    out.add("study.csv", csv(result).as_bytes())?;
+    let plots = plot::study_plots(result).map_err(Failure::Runtime)?;
+    let names: Vec<(String, String)> = plots
+        .iter()
+        .map(|p| (p.file.clone(), p.title.clone()))
+        .collect();
+    for p in plots {
+        out.add(&p.file, &p.png)?;
+    }
+    out.add("report.md", report_md(result, &names).as_bytes())?;
+    out.commit()
 }

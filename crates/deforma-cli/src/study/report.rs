@@ -3,27 +3,40 @@
 use std::fmt::Write as _;
 
 use super::claims;
-use deforma::study::{Row, StudyResult};
+use deforma::study::{Row, StudyResult, Value};
 
 fn opt<T: std::fmt::Display>(x: Option<T>) -> String {
     x.map(|v| v.to_string()).unwrap_or_default()
 }
 
 pub fn csv(r: &StudyResult) -> String {
-    let mut s = String::from("value,outcome,max_deflection,max_contacts,broken,rest_time,error\n");
+    let q = |t: &str| {
+        if t.contains([',', '"', '\n']) {
+            format!("\"{}\"", t.replace('"', "\"\""))
+        } else {
+            t.to_string()
+        }
+    };
+    // One value column, or one per key of a study over several keys (named by the key).
+    let head = if r.keys.is_empty() {
+        "value".to_string()
+    } else {
+        r.keys.iter().map(|k| q(k)).collect::<Vec<_>>().join(",")
+    };
+    let mut s = format!("{head},outcome,max_deflection,max_contacts,broken,rest_time,error\n");
     for row in &r.rows {
-        let value = row.value.label();
-        let q = |t: &str| {
-            if t.contains([',', '"', '\n']) {
-                format!("\"{}\"", t.replace('"', "\"\""))
-            } else {
-                t.to_string()
-            }
+        let value = match &row.value {
+            Value::Point(vs) => vs
+                .iter()
+                .map(|v| q(&v.label()))
+                .collect::<Vec<_>>()
+                .join(","),
+            v => q(&v.label()),
         };
         let _ = writeln!(
             s,
             "{},{},{},{},{},{},{}",
-            q(&value),
+            value,
             row.outcome,
             opt(row.max_deflection),
             opt(row.max_contacts),

@@ -26,10 +26,12 @@
 //! ```
 
 mod defs;
+mod grid;
 mod result;
 mod runs;
 
 pub use defs::{assignments, split_values, StudyDef, STUDIES};
+pub use grid::{in_shard, point, shard_runs};
 pub use result::{fmt_num, Facts, Row, StudyResult, Value, MEASURED};
 pub use runs::{at_once, net_bytes, run_all, run_one, Gate, Progress, Quiet};
 

@@ -12,6 +12,9 @@ pub enum Value {
     Num(f64),
     /// Anything else (plotted as a category).
     Text(String),
+    /// One value per key of a study over several keys, in the order of the keys (plotted as a
+    /// category, printed `a × b`, a JSON array).
+    Point(Vec<Value>),
 }
 
 impl Value {
@@ -20,13 +23,14 @@ impl Value {
         match self {
             Value::Num(x) => fmt_num(*x),
             Value::Text(t) => t.clone(),
+            Value::Point(vs) => vs.iter().map(Value::label).collect::<Vec<_>>().join(" × "),
         }
     }
     /// The number, if it is one.
     pub fn num(&self) -> Option<f64> {
         match self {
             Value::Num(x) => Some(*x),
-            Value::Text(_) => None,
+            Value::Text(_) | Value::Point(_) => None,
         }
     }
 }
@@ -84,6 +88,7 @@ impl Serialize for Value {
             Value::Num(x) if x.is_finite() => s.serialize_f64(*x),
             Value::Num(_) => s.serialize_none(),
             Value::Text(t) => s.serialize_str(t),
+            Value::Point(vs) => vs.serialize(s),
         }
     }
 }
@@ -93,8 +98,12 @@ impl Serialize for Value {
 pub struct StudyResult {
     /// Study name (the key for `--key`).
     pub study: String,
-    /// The swept scene key.
+    /// The swept scene key (the keys joined by ` × ` for a study over several).
     pub key: String,
+    /// The swept keys of a study over several keys, in order (empty for one key); each row's
+    /// value is then a [`Value::Point`] with one value per key.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub keys: Vec<String>,
     /// What a value means, with its unit.
     #[serde(skip)]
     pub axis: String,
@@ -104,7 +113,8 @@ pub struct StudyResult {
     pub sets: Vec<String>,
     /// Simulated seconds of each run.
     pub duration: f64,
-    /// One row per value, in the order of the values.
+    /// One row per value, in the order of the values (over several keys, their cartesian
+    /// product with the first key outermost: see [`super::point`]).
     pub rows: Vec<Row>,
 }
 
