@@ -169,7 +169,7 @@ fn row_of(s: &ShardRow, at: &Path) -> Result<Row, Failure> {
     let layout = match &s.layout {
         Some(n) => Some(Layout::from_name(n).ok_or_else(|| {
             Failure::Input(format!(
-                "{}: run {}: unknown layout `{n}`",
+                "{}: run {}: unknown layout `{n}`; nothing written",
                 at.display(),
                 s.run
             ))
@@ -184,7 +184,7 @@ fn row_of(s: &ShardRow, at: &Path) -> Result<Row, Failure> {
                 .find(|i| i.name() == n)
                 .ok_or_else(|| {
                     Failure::Input(format!(
-                        "{}: run {}: unknown integrator `{n}`",
+                        "{}: run {}: unknown integrator `{n}`; nothing written",
                         at.display(),
                         s.run
                     ))
@@ -356,7 +356,7 @@ fn read_shard(dir: &Path) -> Result<(PathBuf, ShardFile), Failure> {
     };
     let text = std::fs::read_to_string(&path).map_err(|e| {
         Failure::Input(format!(
-            "{}: cannot read it ({e}); give the --out folder of `deforma study ... --shard I/N`",
+            "{}: cannot read it ({e}); give the --out folder of `deforma study ... --shard I/N`; nothing written",
             path.display()
         ))
     })?;
@@ -366,13 +366,17 @@ fn read_shard(dir: &Path) -> Result<(PathBuf, ShardFile), Failure> {
         .and_then(|v| v.get("format").and_then(|f| f.as_str()).map(String::from));
     if format.as_deref() != Some(FORMAT) {
         return Err(Failure::Input(format!(
-            "{}: not a shard of `deforma study --shard` (its \"format\" is {}, expected \"{FORMAT}\")",
+            "{}: not a shard of `deforma study --shard` (its \"format\" is {}, expected \"{FORMAT}\"); nothing written",
             path.display(),
             format.map(|f| format!("\"{f}\"")).unwrap_or_else(|| "missing".into())
         )));
     }
-    let file: ShardFile = serde_json::from_str(&text)
-        .map_err(|e| Failure::Input(format!("{}: a damaged shard: {e}", path.display())))?;
+    let file: ShardFile = serde_json::from_str(&text).map_err(|e| {
+        Failure::Input(format!(
+            "{}: a damaged shard: {e}; nothing written",
+            path.display()
+        ))
+    })?;
     Ok((path, file))
 }
 
