@@ -26,7 +26,9 @@ pub fn help() -> String {
         "\nEach row: outcome (bounced | caught | passed_through | not_reached | error), max deflection (units), \
          max contact springs at once, springs broken, rest time (s; none if the net never rests).\n\
          Examples:\n  deforma study ball-speed\n  deforma study damping --values 0,2,8 --out damping\n  \
-         deforma study --key contact.stiffness --values 100,500,2000 --json\n",
+         deforma study --key contact.stiffness --values 100,500,2000 --json\n  \
+         deforma study --key net.stiffness --values 50,800 --key ball.mass --values 0.5,1,4   (6 runs)\n  \
+         deforma study ball-speed --shard 2/4 --out s2   (then: deforma study merge s1 s2 s3 s4 --out speed)\n",
     );
     s
 }
