@@ -125,16 +125,7 @@ pub fn study(args: &StudyArgs) -> Result<(), Failure> {
     let start = Instant::now();
     let rows = runs::run_all(&plan.runs);
     let wall = start.elapsed().as_secs_f64();
-    let result = StudyResult {
-        study: plan.study.clone(),
-        key: plan.key(),
-        keys: plan.result_keys(),
-        axis: plan.axis.clone(),
-        scene: plan.base.name.clone(),
-        sets: plan.sets.clone(),
-        duration: plan.base.sim.duration,
-        rows,
-    };
+    let result = plan.result(rows);
     let json = result_json(&result);
     if let Some(out) = staged {
         write_study(out, &result)?;

@@ -17,10 +17,9 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 use deforma::scene::{Integrator, Layout};
-use deforma::study::{shard_runs, Facts, Row, StudyResult, Value, MEASURED};
+use deforma::study::{shard_runs, Facts, Plan, Row, StudyResult, Value, MEASURED};
 use serde::{Deserialize, Serialize};
 
-use super::plan::Plan;
 use super::report::table_text;
 use super::{entries, runs, write_study, StudyArgs};
 use crate::error::Failure;
