@@ -142,6 +142,21 @@ if [ -z "$why" ] && start_slurm; then
     exit 1
   fi
   echo "ci-check: array $array and merge $merge done in $(($(date +%s) - t0)) s"
+  # A study whose shards fail (a value the scene refuses): the merge job must be cancelled, not
+  # left waiting on a dependency that can never be met, and nothing merged.
+  ids=$(bash scripts/slurm/study-array.sh 2 "$work/bad" --key net.stiffness --values 100,-1 | tail -1)
+  read -r bad_array bad_merge <<<"$ids"
+  bad_done() { [ -z "$(squeue -h -j "$bad_array,$bad_merge" 2>/dev/null)" ]; }
+  if ! wait_for 30 "the failing array $bad_array to end and its merge $bad_merge to be cancelled" bad_done; then
+    squeue >&2 || true
+    exit 1
+  fi
+  if [ -e "$work/bad/study" ] || ! grep -q "net.stiffness" "$work/bad/logs/shard-1.out"; then
+    echo "ci-check: FAILED: a failed shard's study was merged, or its log does not name the bad value" >&2
+    tail -n 5 "$work"/bad/logs/* >&2 || true
+    exit 1
+  fi
+  echo "ci-check: a failing shard cancels the merge (afterok, --kill-on-invalid-dep)"
   ran=slurm
 else
   echo "ci-check: NOTE: Slurm cannot run here: $why" >&2

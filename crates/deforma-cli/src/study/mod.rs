@@ -108,10 +108,15 @@ pub fn study(args: &StudyArgs) -> Result<(), Failure> {
         return Ok(());
     }
     let shard = shard::choice(args.shard.as_deref())?;
-    if shard.is_some() && args.out.is_none() {
-        return Err(Failure::Input(
-            "--shard: a shard writes its rows for `deforma study merge`; give --out DIR".into(),
-        ));
+    if let (Some((i, n)), None) = (shard, &args.out) {
+        let from = if args.shard.is_some() {
+            "--shard".to_string()
+        } else {
+            format!("a Slurm array task (shard {i}/{n} from SLURM_ARRAY_TASK_ID)")
+        };
+        return Err(Failure::Input(format!(
+            "{from}: a shard writes its rows for `deforma study merge`; give --out DIR"
+        )));
     }
     let plan = plan::plan(args)?;
     if let Some((i, n)) = shard {
