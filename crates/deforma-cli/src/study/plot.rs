@@ -7,7 +7,7 @@ use std::sync::Once;
 use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle};
 
-use deforma::study::{StudyResult, MEASURED};
+use deforma::study::{StudyResult, Value, MEASURED};
 
 /// DejaVu Sans, from Debian's fonts-dejavu-core (Bitstream Vera licence).
 static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
@@ -110,6 +110,28 @@ pub fn study_plots(r: &StudyResult) -> Result<Vec<Plot>, String> {
     Ok(out)
 }
 
+/// For a study over several keys whose rows' first values are all numbers: each row's group,
+/// the other keys' values (`ball.mass = 4`); otherwise none.
+fn multi_key_groups(r: &StudyResult) -> Option<Vec<String>> {
+    if r.keys.len() < 2 {
+        return None;
+    }
+    r.rows
+        .iter()
+        .map(|row| match &row.value {
+            Value::Point(vs) if vs.len() == r.keys.len() && vs[0].num().is_some() => Some(
+                r.keys[1..]
+                    .iter()
+                    .zip(&vs[1..])
+                    .map(|(k, v)| format!("{k} = {}", v.label()))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            ),
+            _ => None,
+        })
+        .collect()
+}
+
 fn draw(
     r: &StudyResult,
     title: &str,
@@ -118,19 +140,24 @@ fn draw(
     categorical_y: bool,
     missing: &[String],
 ) -> Result<Vec<u8>, String> {
-    let numeric_x = r.rows.iter().all(|row| row.value.num().is_some());
+    // A study over several keys whose first key is numeric: x is the first key's value, and a
+    // line joins each combination of the other keys' values (labelled above its left end).
+    let groups: Option<Vec<String>> = multi_key_groups(r);
+    let numeric_x = groups.is_some() || r.rows.iter().all(|row| row.value.num().is_some());
     let xs: Vec<f64> = r
         .rows
         .iter()
         .enumerate()
-        .map(|(i, row)| {
-            if numeric_x {
-                row.value.num().unwrap_or(0.0)
-            } else {
-                i as f64
-            }
+        .map(|(i, row)| match (&row.value, &groups) {
+            (Value::Point(vs), Some(_)) => vs[0].num().unwrap_or(0.0),
+            _ if numeric_x => row.value.num().unwrap_or(0.0),
+            _ => i as f64,
         })
         .collect();
+    let x_desc = match &groups {
+        Some(_) => format!("{} (a line per {})", r.keys[0], r.keys[1..].join(", ")),
+        None => r.axis.clone(),
+    };
     let labels: Vec<String> = r.rows.iter().map(|row| short(&row.value.label())).collect();
     let (x0, x1) = if numeric_x {
         let lo = xs.iter().copied().fold(f64::INFINITY, f64::min);
@@ -197,7 +224,7 @@ fn draw(
             }
         };
         let mut mesh = chart.configure_mesh();
-        mesh.x_desc(r.axis.as_str())
+        mesh.x_desc(x_desc.as_str())
             .y_desc(y_label)
             .x_label_formatter(&x_fmt)
             .y_label_formatter(&y_fmt)
@@ -213,7 +240,37 @@ fn draw(
         mesh.draw().map_err(|e| e.to_string())?;
         // A grey line through the points in value order (numeric x only), then the points
         // coloured by outcome.
-        if numeric_x {
+        if let Some(groups) = &groups {
+            let mut seen: Vec<&String> = Vec::new();
+            for g in groups {
+                if !seen.contains(&g) {
+                    seen.push(g);
+                }
+            }
+            for g in seen {
+                let mut pts: Vec<(f64, f64)> = xs
+                    .iter()
+                    .zip(ys)
+                    .zip(groups)
+                    .filter(|(_, h)| *h == g)
+                    .filter_map(|((&x, y), _)| y.map(|y| (x, y)))
+                    .collect();
+                pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+                let Some(&start) = pts.first() else { continue };
+                chart
+                    .draw_series(LineSeries::new(
+                        pts,
+                        RGBColor(170, 170, 170).stroke_width(2),
+                    ))
+                    .map_err(|e| e.to_string())?;
+                let style = ("sans-serif", 13).into_font().color(&RGBColor(90, 90, 90));
+                chart
+                    .draw_series(std::iter::once(
+                        EmptyElement::at(start) + Text::new(g.clone(), (10, -20), style),
+                    ))
+                    .map_err(|e| e.to_string())?;
+            }
+        } else if numeric_x {
             let mut pts: Vec<(f64, f64)> = xs
                 .iter()
                 .zip(ys)
