@@ -1,0 +1,34 @@
+//! The text after `deforma study --help`.
+
+use std::fmt::Write as _;
+
+use deforma::study::STUDIES;
+
+/// The text after `deforma study --help`: the named studies and their defaults.
+pub fn help() -> String {
+    let mut s = String::from("Named studies (default values; overrides every run gets):\n");
+    for d in STUDIES {
+        let fixed = if d.fixed.is_empty() {
+            String::new()
+        } else {
+            format!(" [--set {}]", d.fixed.join(" --set "))
+        };
+        let _ = writeln!(
+            s,
+            "  {:<12} {} = {}{fixed}",
+            d.name,
+            d.key,
+            d.defaults.join(",")
+        );
+        let _ = writeln!(s, "               {}", d.about);
+    }
+    s.push_str(
+        "\nEach row: outcome (bounced | caught | passed_through | not_reached | error), max deflection (units), \
+         max contact springs at once, springs broken, rest time (s; none if the net never rests).\n\
+         Examples:\n  deforma study ball-speed\n  deforma study damping --values 0,2,8 --out damping\n  \
+         deforma study --key contact.stiffness --values 100,500,2000 --json\n  \
+         deforma study --key net.stiffness --values 50,800 --key ball.mass --values 0.5,1,4   (6 runs)\n  \
+         deforma study ball-speed --shard 2/4 --out s2   (then: deforma study merge s1 s2 s3 s4 --out speed)\n",
+    );
+    s
+}
