@@ -7,9 +7,21 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-/// The built `deforma` binary, as a command to add arguments (or an environment) to.
+/// The built `deforma` binary, as a command to add arguments (or an environment) to. A Slurm
+/// array task's variables are removed (a test suite run inside one would otherwise shard every
+/// `deforma study` of the tests); a test that wants them sets them itself.
 pub fn command() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_deforma"))
+    let mut c = Command::new(env!("CARGO_BIN_EXE_deforma"));
+    for v in [
+        "SLURM_ARRAY_TASK_ID",
+        "SLURM_ARRAY_TASK_COUNT",
+        "SLURM_ARRAY_TASK_MIN",
+        "SLURM_ARRAY_TASK_MAX",
+        "SLURM_ARRAY_TASK_STEP",
+    ] {
+        c.env_remove(v);
+    }
+    c
 }
 
 /// Runs `deforma ARGS` to the end.
