@@ -15,6 +15,7 @@ mod plot;
 mod report;
 mod runs;
 mod shard;
+mod text;
 
 use std::path::PathBuf;
 use std::time::Instant;

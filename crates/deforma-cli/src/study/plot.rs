@@ -1,6 +1,7 @@
 //! PNG plots of a study: one per measured column against the swept value, drawn with plotters
 //! into an RGB buffer and encoded with the `png` crate. Text uses the DejaVu Sans font committed
-//! under `assets/` (see `assets/DejaVuSans.LICENSE`), registered once for plotters' ab_glyph.
+//! under `assets/` (see `assets/DejaVuSans.LICENSE`): plotters measures it (registered once for
+//! its ab_glyph), and [`super::text::Plotting`] draws it, each glyph at its own side bearing.
 
 use std::sync::Once;
 
@@ -183,7 +184,8 @@ fn draw(
     };
     let mut buf = vec![255u8; (W * H * 3) as usize];
     {
-        let root = BitMapBackend::with_buffer(&mut buf, (W, H)).into_drawing_area();
+        let root = super::text::Plotting::new(BitMapBackend::with_buffer(&mut buf, (W, H)), FONT)?
+            .into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let mut chart = ChartBuilder::on(&root)
             .caption(title, ("sans-serif", 20))
