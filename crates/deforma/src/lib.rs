@@ -34,6 +34,7 @@ pub mod implicit;
 pub mod integrate;
 pub mod net;
 pub mod par;
+pub mod progress;
 pub mod scene;
 pub mod sea;
 pub mod sim;

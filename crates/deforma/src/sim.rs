@@ -5,6 +5,7 @@
 use crate::error::{SceneError, SimError};
 use crate::goal::GoalSim;
 use crate::net::Net;
+use crate::progress::{Flow, ProgressInfo, ProgressMeter, Ran};
 use crate::scene::{Scene, SceneKind};
 use crate::sea::SeaSim;
 use crate::waves::HeightMap;
@@ -47,6 +48,41 @@ impl Simulation {
             Simulation::Goal(g) => g.step().map(|_| ()),
             Simulation::Sea(s) => s.step(),
         }
+    }
+
+    /// Takes `steps` steps, calling `progress` a few times a second and once at the end (see
+    /// [`crate::progress`]); `progress` returning [`Flow::Stop`] ends the run early.
+    pub fn run(
+        &mut self,
+        steps: u64,
+        progress: impl FnMut(&ProgressInfo) -> Flow,
+    ) -> Result<Ran, SimError> {
+        let end = self.time() + steps as f64 * self.dt();
+        let meter = ProgressMeter::new(steps, self.time(), end);
+        self.run_with(steps, meter, progress)
+    }
+
+    /// [`Simulation::run`] with a meter of the caller's (another interval, another clock).
+    pub fn run_with(
+        &mut self,
+        steps: u64,
+        mut meter: ProgressMeter,
+        mut progress: impl FnMut(&ProgressInfo) -> Flow,
+    ) -> Result<Ran, SimError> {
+        for step in 1..=steps {
+            self.step()?;
+            if meter.tick(step, self.time(), &mut progress) == Flow::Stop {
+                return Ok(Ran {
+                    steps: step,
+                    stopped: true,
+                });
+            }
+        }
+        meter.finish(steps, self.time(), &mut progress);
+        Ok(Ran {
+            steps,
+            stopped: false,
+        })
     }
 
     /// The time step, s.
