@@ -5,6 +5,7 @@ mod error;
 mod export;
 mod load;
 mod output;
+mod progress;
 mod render;
 mod run;
 mod study;
@@ -22,6 +23,10 @@ use load::load_scene;
 #[derive(Parser, Debug)]
 #[command(name = "deforma", version, about, long_about = None)]
 struct Cli {
+    /// Draw no progress bar (bars are drawn on stderr only when it is a terminal, and only for
+    /// work that lasts over a second).
+    #[arg(long, short = 'q', global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -68,6 +73,9 @@ fn watch_signals() {
                 SIGTERM => "SIGTERM",
                 _ => "SIGHUP",
             };
+            // The bars on screen are left as they stand, their lines ended, so the message
+            // below starts on a line of its own.
+            progress::interrupt();
             output::abort(name, 128 + sig);
         }
     });
@@ -75,6 +83,7 @@ fn watch_signals() {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    progress::set_quiet(cli.quiet);
     if !matches!(cli.command, Command::View(_)) {
         watch_signals();
     }

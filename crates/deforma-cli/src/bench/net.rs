@@ -13,6 +13,7 @@ use serde::Serialize;
 use super::common::{in_pool, sample, BenchArgs};
 use crate::error::Failure;
 use crate::load::load_scene;
+use crate::progress::Bar;
 
 /// The report's sizes and its two tables, in the order of [`Layout::ALL`].
 const REPORT_SIZES: [usize; 3] = [860, 3480, 7860];
@@ -255,11 +256,15 @@ pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
     let base = load_scene("goal", &args.set)?;
     let go = || -> Result<BenchResult, Failure> {
         let mut cells = Vec::new();
+        let bar = Bar::new("bench", (sizes.len() * layouts.len()) as u64, "cells");
         for &(nx, ny) in &sizes {
             for &l in &layouts {
+                bar.message(format!("{} {nx}x{ny}", l.name()));
                 cells.push(time_cell(&base, l, nx, ny, args)?);
+                bar.inc(1);
             }
         }
+        bar.finish();
         Ok(BenchResult {
             timed: TIMED,
             machine_threads: std::thread::available_parallelism()

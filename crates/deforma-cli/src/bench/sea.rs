@@ -10,6 +10,7 @@ use serde::Serialize;
 use super::common::{in_pool, sample, BenchArgs};
 use crate::error::Failure;
 use crate::load::load_scene;
+use crate::progress::Bar;
 
 /// What exactly is timed.
 pub const TIMED: &str = "SeaSim::step() on the built-in scene `rough-sea` (Gerstner preset, \
@@ -125,11 +126,18 @@ pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
 /// Runs the sea benchmark on the caller's thread pool.
 fn bench_sea(args: &BenchArgs, res: &[usize], waves: &[usize]) -> Result<SeaResult, Failure> {
     let mut cells = Vec::new();
+    let bar = Bar::new("bench --sea", (res.len() * waves.len()) as u64, "cells");
     for &r in res {
         for &w in waves {
+            bar.message(format!(
+                "{r}x{r} map, {w} wave{}",
+                if w == 1 { "" } else { "s" }
+            ));
             cells.push(time_cell(r, w, args)?);
+            bar.inc(1);
         }
     }
+    bar.finish();
     Ok(SeaResult {
         timed: TIMED,
         threads: rayon::current_num_threads(),

@@ -10,15 +10,18 @@ mod goal;
 mod report;
 mod sea;
 
+use std::cell::Cell;
 use std::path::Path;
 
 use deforma::goal::GoalRecorder;
+use deforma::progress::{Flow, ProgressInfo, ProgressMeter};
 use deforma::Simulation;
 
 use crate::error::Failure;
 use crate::export;
 use crate::load::load_scene_for_run;
 use crate::output::{FrameInput, FrameOutput, OutputSet, Wrote};
+use crate::progress::Bar;
 
 pub use args::RunArgs;
 use frames::FrameTimes;
@@ -86,7 +89,9 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
         None => Vec::new(),
     };
     let surface = outputs.iter().any(|o| o.reads_surface());
+    let writes = !outputs.is_empty();
     let mut times = FrameTimes::new(&sim, fps, steps, surface);
+    let written = Cell::new(0u64);
     let mut emit = |sim: &Simulation, gathered: &Gathered, done: u64| {
         if outputs.is_empty() {
             return Ok(());
@@ -98,15 +103,29 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
                 sim,
                 record: gathered.record(),
             };
-            outputs.iter_mut().try_for_each(|o| o.frame(&input))
+            outputs.iter_mut().try_for_each(|o| o.frame(&input))?;
+            written.set(written.get() + 1);
+            Ok(())
         })
+    };
+    let bar = Bar::new(&scene.name, steps, "steps");
+    let mut meter = ProgressMeter::new(steps, sim.time(), sim.time() + steps as f64 * sim.dt());
+    let mut show = |p: &ProgressInfo| {
+        if bar.is_live() {
+            bar.set(p.step);
+            bar.message(progress_line(p, writes.then(|| written.get())));
+        }
+        Flow::Continue
     };
     emit(&sim, &gathered, 0)?;
     for done in 1..=steps {
         sim.step()?;
         gathered.observe(&sim);
         emit(&sim, &gathered, done)?;
+        meter.tick(done, sim.time(), &mut show);
     }
+    meter.finish(steps, sim.time(), &mut show);
+    bar.finish();
     let report = gathered.report(&scene, &sim);
     let wrote = match staged {
         Some(out) => finish(outputs, out, &report)?,
@@ -144,12 +163,35 @@ fn finish(
     report: &Report,
 ) -> Result<Vec<Wrote>, Failure> {
     let mut wrote = Vec::new();
+    // Assembling a long run's GIF or glTF takes a while: a bar of its own (shown past a second).
+    let bar = Bar::new("finishing", outputs.len() as u64, "outputs");
     for o in outputs {
         wrote.extend(o.finish(&mut out)?);
+        bar.inc(1);
     }
     out.add("summary.json", format!("{}\n", report.json).as_bytes())?;
     out.commit()?;
+    bar.finish();
     Ok(wrote)
+}
+
+/// The text after a run's bar: `t 1.20/3.00 s  0.41× real time  37 frames` (the frames when
+/// the run writes some).
+fn progress_line(p: &ProgressInfo, frames: Option<u64>) -> String {
+    let mut line = format!("t {:.2}/{:.2} s", p.time, p.end_time);
+    if let Some(f) = p.real_time_factor() {
+        let digits = match f {
+            f if f >= 100.0 => 0,
+            f if f >= 10.0 => 1,
+            f if f >= 0.1 => 2,
+            _ => 3,
+        };
+        line += &format!("  {f:.digits$}× real time");
+    }
+    if let Some(n) = frames {
+        line += &format!("  {n} frame{}", if n == 1 { "" } else { "s" });
+    }
+    line
 }
 
 /// `wrote DIR/summary.json, A and B` (what the outputs name beside it), then a line for each
