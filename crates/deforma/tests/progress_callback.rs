@@ -42,7 +42,11 @@ fn a_run_with_a_callback_is_a_plain_run() {
             })
             .unwrap();
         assert_eq!((ran.steps, ran.stopped), (400, false));
-        assert_eq!(bits(&plain), bits(&watched), "{name}: the callback changed the run");
+        assert_eq!(
+            bits(&plain),
+            bits(&watched),
+            "{name}: the callback changed the run"
+        );
         let last = reports.last().unwrap();
         assert!(last.finished && last.step == 400, "{name}: {last:?}");
         assert_eq!(last.time.to_bits(), watched.time().to_bits());
