@@ -240,6 +240,14 @@ mod tests {
         }
     }
 
+    /// The study's runs update one `Runs` from the rayon pool's threads.
+    #[test]
+    fn bars_cross_threads() {
+        fn send_sync<T: Send + Sync + Clone>() {}
+        send_sync::<Bar>();
+        send_sync::<Runs>();
+    }
+
     /// Tests do not run on a terminal's stderr here, or are told --quiet: no bar lives.
     #[test]
     fn quiet_makes_every_bar_a_no_op() {

@@ -107,10 +107,13 @@ fn piped(steps: u64) -> (Vec<u8>, String, Duration) {
     (out.stdout, String::from_utf8(out.stderr).unwrap(), took)
 }
 
+/// A long run: its steps, its `--json`, its stderr and how long it took, piped.
+type LongRun = (u64, Vec<u8>, String, Duration);
+
 /// Steps enough that the piped run lasts at least 2.5 s on this machine (doubling from 1000),
 /// with that run's output; found once for all the tests.
-fn long_run() -> (u64, Vec<u8>, String, Duration) {
-    static FOUND: Mutex<Option<(u64, Vec<u8>, String, Duration)>> = Mutex::new(None);
+fn long_run() -> LongRun {
+    static FOUND: Mutex<Option<LongRun>> = Mutex::new(None);
     let mut found = FOUND.lock().unwrap_or_else(|e| e.into_inner());
     found
         .get_or_insert_with(|| {
