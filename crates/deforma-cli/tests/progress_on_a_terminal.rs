@@ -308,3 +308,40 @@ fn bench_counts_its_cells() {
         );
     }
 }
+
+#[test]
+fn the_bar_counts_the_frames_written() {
+    if !have_script() {
+        return;
+    }
+    let (steps, _, _, _) = long_run();
+    let dir = temp_path("progress-frames");
+    let mut args = run_args(steps);
+    args.retain(|a| a != "--json");
+    args.extend(["--out", &dir.display().to_string(), "--fps", "10"].map(String::from));
+    let (code, tty) = on_terminal(&format!("{} {} > /dev/null", bin(), shell(&args)));
+    assert_eq!(code, 0, "{tty}");
+    // series.csv: a header and a row per output frame, one every 100 steps of 1 ms.
+    let rows = std::fs::read_to_string(dir.join("series.csv"))
+        .unwrap()
+        .lines()
+        .count() as u64
+        - 1;
+    assert_eq!(rows, steps / 100 + 1);
+    let drawn = states(&tty);
+    let last = drawn.last().unwrap();
+    assert!(
+        last.contains(&format!("× real time  {rows} frames  in ")),
+        "the finished bar counts {rows} frames: {last:?}"
+    );
+    let counts: Vec<u64> = drawn
+        .iter()
+        .filter(|s| percent(s).is_some())
+        .filter_map(|s| s.split(" frames").next()?.rsplit(' ').next()?.parse().ok())
+        .collect();
+    assert!(
+        counts.len() >= 2 && counts.windows(2).all(|w| w[0] <= w[1]) && counts[0] < rows,
+        "the frames written so far, growing: {counts:?}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

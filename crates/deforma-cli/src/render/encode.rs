@@ -159,6 +159,7 @@ impl GifBuilder {
             // (frame, delay) pending: identical frames extend the pending one's delay.
             let mut pending: Option<gif::Frame<'static>> = None;
             record.resize(2 + 2 * w * h, 0);
+            let bar = crate::progress::Bar::new("run.gif", frames as u64, "frames encoded");
             for _ in 0..frames {
                 frames_in.read_exact(&mut record).map_err(reread)?;
                 let delay = u16::from_le_bytes([record[0], record[1]]);
@@ -209,10 +210,12 @@ impl GifBuilder {
                     }
                 }
                 prev = Some(idx);
+                bar.inc(1);
             }
             if let Some(done) = pending {
                 enc.write_frame(&done).map_err(err)?;
             }
+            bar.finish();
             enc.into_inner()
                 .map(|_| ())
                 .map_err(|e| out_error(&shown, e))
