@@ -6,10 +6,11 @@
 //! once its work has lasted [`SHOW_AFTER`] (work done sooner draws nothing at all); it is
 //! redrawn at most [`REFRESH_HZ`] times a second, whatever the caller's update rate. Standard
 //! output (`--json`) and the files written are never touched. A finished bar is left on its
-//! line in its final state; a bar dropped unfinished (an error) is left as it stood, with its
-//! line ended, so the error message starts on a line of its own; [`interrupt`] (the signal
-//! watcher calls it before the process exits) does the same to every bar on screen. indicatif
-//! never hides the cursor, so nothing has to be given back to the terminal.
+//! line in its final state; a bar dropped unfinished (an error) is left as it stood, `stopped
+//! after` its elapsed time, with its line ended, so the error message starts on a line of its
+//! own; [`interrupt`] (the signal watcher calls it before the process exits) does the same to
+//! every bar on screen. indicatif never hides the cursor, so nothing has to be given back to
+//! the terminal.
 //!
 //! A [`Bar`] is cheap to clone and may be updated from any thread. A command with a list of
 //! runs (`deforma study`) counts the runs with [`Runs`]:
@@ -44,8 +45,8 @@ const STEADY_TICK: Duration = Duration::from_millis(200);
 
 static QUIET: AtomicBool = AtomicBool::new(false);
 
-/// The bars on screen, for [`interrupt`].
-static SHOWN: Mutex<Vec<WeakProgressBar>> = Mutex::new(Vec::new());
+/// The bars on screen and their units, for [`interrupt`].
+static SHOWN: Mutex<Vec<(WeakProgressBar, &'static str)>> = Mutex::new(Vec::new());
 
 /// `--quiet`: no bar is drawn from now on.
 pub fn set_quiet(quiet: bool) {
@@ -62,10 +63,18 @@ pub fn enabled() -> bool {
 /// before it prints why the process stops).
 pub fn interrupt() {
     let shown = std::mem::take(&mut *SHOWN.lock().unwrap_or_else(|e| e.into_inner()));
-    for bar in shown.iter().filter_map(WeakProgressBar::upgrade) {
-        if !bar.is_finished() {
-            bar.abandon();
+    for (bar, unit) in shown {
+        if let Some(bar) = bar.upgrade() {
+            stop(&bar, unit);
         }
+    }
+}
+
+/// Leaves a bar on screen as it stands, `stopped after` its elapsed time, its line ended.
+fn stop(bar: &ProgressBar, unit: &str) {
+    if !bar.is_finished() {
+        bar.set_style(style(unit, Look::Stopped));
+        bar.abandon();
     }
 }
 
@@ -83,6 +92,15 @@ struct Inner {
     unit: &'static str,
 }
 
+impl Drop for Inner {
+    /// A bar dropped unfinished (its command failed) is left as it stood, `stopped`.
+    fn drop(&mut self) {
+        if self.shown.load(Ordering::Relaxed) {
+            stop(&self.bar, self.unit);
+        }
+    }
+}
+
 impl Bar {
     /// A bar for `total` `unit`s of the work `what` (`run goal`, `bench`), starting now; drawn
     /// only if bars are [`enabled`] and only once the work has lasted [`SHOW_AFTER`].
@@ -92,7 +110,7 @@ impl Bar {
             return Bar { inner: None };
         }
         let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::hidden())
-            .with_style(style(unit, false))
+            .with_style(style(unit, Look::Running))
             .with_prefix(what.to_string())
             .with_finish(ProgressFinish::Abandon);
         Bar {
@@ -139,7 +157,7 @@ impl Bar {
             if i.bar.is_finished() {
                 return;
             }
-            i.bar.set_style(style(i.unit, true));
+            i.bar.set_style(style(i.unit, Look::Done));
             if let Some(len) = i.bar.length() {
                 i.bar.set_position(len);
             }
@@ -161,7 +179,7 @@ impl Bar {
             SHOWN
                 .lock()
                 .unwrap_or_else(|e| e.into_inner())
-                .push(i.bar.downgrade());
+                .push((i.bar.downgrade(), i.unit));
             i.bar
                 .set_draw_target(ProgressDrawTarget::stderr_with_hz(REFRESH_HZ));
             i.bar.enable_steady_tick(STEADY_TICK);
@@ -170,16 +188,32 @@ impl Bar {
     }
 }
 
-/// The bar's look while it runs, and once done.
-fn style(unit: &str, done: bool) -> ProgressStyle {
-    let template = if done {
-        format!("{{prefix}} 100% {{human_pos}}/{{human_len}} {unit}  {{msg}}  in {{elapsed}}")
-    } else {
-        // The bar takes the width the text leaves, so the line fits the terminal.
-        format!(
+/// What a bar shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Look {
+    /// Under way: the bar and the ETA.
+    Running,
+    /// Done: full, with the time it took.
+    Done,
+    /// Stopped by an error or a signal: where it stood, and when.
+    Stopped,
+}
+
+/// The bar's look.
+fn style(unit: &str, look: Look) -> ProgressStyle {
+    // The bar takes the width the text leaves, so the line fits the terminal.
+    let template = match look {
+        Look::Running => format!(
             "{{prefix}} {{percent:>3}}% [{{wide_bar}}] {{human_pos}}/{{human_len}} {unit}  {{msg}}  \
              eta {{eta}}"
-        )
+        ),
+        Look::Done => {
+            format!("{{prefix}} 100% {{human_pos}}/{{human_len}} {unit}  {{msg}}  in {{elapsed}}")
+        }
+        Look::Stopped => format!(
+            "{{prefix}} {{percent:>3}}% [{{wide_bar}}] {{human_pos}}/{{human_len}} {unit}  {{msg}}  \
+             stopped after {{elapsed}}"
+        ),
     };
     ProgressStyle::with_template(&template)
         .expect("the bar's templates are valid")
@@ -235,8 +269,8 @@ mod tests {
 
     #[test]
     fn templates_parse() {
-        for done in [false, true] {
-            let _ = style("steps", done);
+        for look in [Look::Running, Look::Done, Look::Stopped] {
+            let _ = style("steps", look);
         }
     }
 

@@ -2,8 +2,8 @@
 //! `deforma run` longer than a second draws its bar on the terminal's stderr, redrawn a bounded
 //! number of times a second, and leaves it in its final state; the same command with stderr
 //! piped draws nothing; `--json` is byte-identical either way; `--quiet` and a run under a
-//! second draw nothing; a run stopped by SIGINT leaves the bar as it stood with the message
-//! after it; `deforma bench` counts its cells.
+//! second draw nothing; a run stopped by SIGINT, or by an error, leaves the bar as it stood,
+//! `stopped`, with the message after it; `deforma bench` counts its cells.
 //!
 //! Without `script` the tests skip with a notice, and fail under CI=true.
 
@@ -261,10 +261,9 @@ fn sigint_leaves_the_bar_as_it_stood_and_the_message_after_it() {
     assert!(k > 0, "a bar was drawn before it: {drawn:#?}");
     // The bar is left as it stood (not full), drawn to the terminal's width so that the message
     // starts on the next line; nothing is drawn after the message.
-    let before = &drawn[k - 1];
-    let (bar, after) = msg.split_once("deforma: stopped").unwrap();
-    let left = format!("{before}{bar}");
-    assert!(percent(&left).is_some_and(|p| p < 100), "{left:?}");
+    let (left, after) = msg.split_once("deforma: stopped").unwrap();
+    assert!(percent(left).is_some_and(|p| p < 100), "{left:?}");
+    assert!(left.contains(" real time  stopped after "), "{left:?}");
     assert_eq!(after.trim(), "by SIGINT", "{drawn:#?}");
     assert_eq!(
         k + 1,
@@ -344,4 +343,42 @@ fn the_bar_counts_the_frames_written() {
         "the frames written so far, growing: {counts:?}"
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn an_error_leaves_the_bar_stopped_and_the_error_after_it() {
+    if !have_script() {
+        return;
+    }
+    let (steps, _, _, _) = long_run();
+    // The ball (500 units/s) reaches the net about 80 % of the way through the run, where
+    // contact springs far too stiff for one sub-step make it diverge.
+    let distance = 0.4 * steps as f64;
+    let mut args = run_args(steps);
+    args.extend(
+        [
+            "--set".to_string(),
+            format!("ball.distance={distance}"),
+            "--set".into(),
+            "contact.stiffness=1e9".into(),
+            "--set".into(),
+            "sim.substeps=1".into(),
+        ]
+        .into_iter(),
+    );
+    let (code, tty) = on_terminal(&format!("{} {} > /dev/null", bin(), shell(&args)));
+    assert_eq!(code, 1, "a failed run: {tty}");
+    let drawn = states(&tty);
+    let (k, msg) = drawn
+        .iter()
+        .enumerate()
+        .find(|(_, s)| s.contains("error: the simulation diverged"))
+        .unwrap_or_else(|| panic!("the error is shown: {drawn:#?}"));
+    assert!(k > 0, "a bar was drawn before it: {drawn:#?}");
+    let (left, _) = msg.split_once("error: ").unwrap();
+    assert!(
+        percent(left).is_some_and(|p| (50..100).contains(&p)),
+        "the bar stopped where the run did: {left:?}"
+    );
+    assert!(left.contains(" real time  stopped after "), "{left:?}");
 }
