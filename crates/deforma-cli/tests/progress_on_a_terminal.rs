@@ -355,17 +355,14 @@ fn an_error_leaves_the_bar_stopped_and_the_error_after_it() {
     // contact springs far too stiff for one sub-step make it diverge.
     let distance = 0.4 * steps as f64;
     let mut args = run_args(steps);
-    args.extend(
-        [
-            "--set".to_string(),
-            format!("ball.distance={distance}"),
-            "--set".into(),
-            "contact.stiffness=1e9".into(),
-            "--set".into(),
-            "sim.substeps=1".into(),
-        ]
-        .into_iter(),
-    );
+    args.extend([
+        "--set".to_string(),
+        format!("ball.distance={distance}"),
+        "--set".into(),
+        "contact.stiffness=1e9".into(),
+        "--set".into(),
+        "sim.substeps=1".into(),
+    ]);
     let (code, tty) = on_terminal(&format!("{} {} > /dev/null", bin(), shell(&args)));
     assert_eq!(code, 1, "a failed run: {tty}");
     let drawn = states(&tty);
