@@ -53,10 +53,13 @@ pub fn set_quiet(quiet: bool) {
     QUIET.store(quiet, Ordering::Relaxed);
 }
 
-/// Whether bars may be drawn: stderr is a terminal and `--quiet` was not given.
+/// Whether bars may be drawn: stderr is a terminal, one that can redraw a line (`TERM` is not
+/// `dumb`, as in an Emacs shell buffer), and `--quiet` was not given.
 #[must_use]
 pub fn enabled() -> bool {
-    !QUIET.load(Ordering::Relaxed) && std::io::stderr().is_terminal()
+    !QUIET.load(Ordering::Relaxed)
+        && std::io::stderr().is_terminal()
+        && std::env::var_os("TERM").is_none_or(|t| t != "dumb")
 }
 
 /// Leaves every bar on screen as it stands, its line ended (the signal watcher calls this

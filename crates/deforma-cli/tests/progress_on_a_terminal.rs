@@ -208,7 +208,7 @@ fn thousands(n: u64) -> String {
 }
 
 #[test]
-fn quiet_and_a_run_under_a_second_draw_nothing() {
+fn quiet_a_dumb_terminal_and_a_run_under_a_second_draw_nothing() {
     if !have_script() {
         return;
     }
@@ -227,6 +227,16 @@ fn quiet_and_a_run_under_a_second_draw_nothing() {
         json,
         "--quiet: the same JSON"
     );
+
+    // A terminal that cannot redraw a line (an Emacs shell buffer) gets no bar either.
+    let (code, tty) = on_terminal(&format!(
+        "TERM=dumb {} {} > '{}'",
+        bin(),
+        shell(&run_args(steps)),
+        file.display()
+    ));
+    assert_eq!(code, 0, "{tty}");
+    assert_eq!(tty, "", "TERM=dumb: nothing on the terminal");
 
     // The built-in goal runs in well under a second: no bar, even on a terminal.
     let t0 = Instant::now();
