@@ -225,9 +225,6 @@ fn style(unit: &str, look: Look) -> ProgressStyle {
 
 /// Progress over a list of runs (a study's), from any thread: the bar counts the runs' steps
 /// together (so the current runs' shares show), its message the runs done.
-// `deforma study` switches to it when its branch merges (issue 23); until then only the tests
-// below use it.
-#[allow(dead_code)]
 #[derive(Clone)]
 pub struct Runs {
     bar: Bar,
@@ -235,7 +232,6 @@ pub struct Runs {
     runs: u64,
 }
 
-#[allow(dead_code)]
 impl Runs {
     /// `runs` runs of `steps` steps in all.
     #[must_use]

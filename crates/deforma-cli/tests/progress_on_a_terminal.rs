@@ -389,3 +389,23 @@ fn an_error_leaves_the_bar_stopped_and_the_error_after_it() {
     );
     assert!(left.contains(" real time  stopped after "), "{left:?}");
 }
+
+#[test]
+fn a_study_counts_its_runs_and_quiet_hides_it() {
+    if !have_script() {
+        return;
+    }
+    let study = "study ball-speed --set net.nodes=[150,150] --duration 2";
+    let (code, tty) = on_terminal(&format!("{} {study} > /dev/null", bin()));
+    assert_eq!(code, 0, "{tty}");
+    let drawn = states(&tty);
+    // Nine runs of a 150 × 150 net: about 3 s here; under a second it would draw nothing,
+    // which is right too.
+    if let Some(last) = drawn.last() {
+        assert!(last.starts_with("study 100% "), "{drawn:#?}");
+        assert!(last.contains("9/9 runs"), "{drawn:#?}");
+    }
+    let (code, tty) = on_terminal(&format!("{} --quiet {study} > /dev/null", bin()));
+    assert_eq!(code, 0, "{tty}");
+    assert!(states(&tty).iter().all(|s| percent(s).is_none()), "{tty}");
+}

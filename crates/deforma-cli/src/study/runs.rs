@@ -1,48 +1,12 @@
 //! The runs of a study as the command line makes them: the library's runs
 //! ([`deforma::study::run_all`]) under a memory budget of 3/4 of the memory available
-//! (`MemAvailable` of `/proc/meminfo`, or a cgroup's limit where lower), with a progress bar on
-//! stderr when it is a terminal.
-
-use std::io::{IsTerminal, Write as _};
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::time::{Duration, Instant};
+//! (`MemAvailable` of `/proc/meminfo`, or a cgroup's limit where lower), with the CLI's progress
+//! bar ([`crate::progress::Runs`]).
 
 use deforma::scene::Scene;
 use deforma::study::{at_once, net_bytes, Row, Value};
 
-/// Progress over all runs, drawn on stderr when it is a terminal.
-struct Progress {
-    done: AtomicU64,
-    total: u64,
-    runs_done: AtomicU64,
-    runs: usize,
-    finished: AtomicBool,
-}
-
-impl Progress {
-    fn draw(&self, start: Instant) {
-        let done = self.done.load(Ordering::Relaxed).min(self.total);
-        let frac = if self.total == 0 {
-            1.0
-        } else {
-            done as f64 / self.total as f64
-        };
-        let width = 30;
-        let filled = (frac * width as f64).round() as usize;
-        let mut err = std::io::stderr().lock();
-        let _ = write!(
-            err,
-            "\r[{}{}] {:3.0}%  {}/{} runs  {:.1} s ",
-            "#".repeat(filled),
-            "-".repeat(width - filled),
-            100.0 * frac,
-            self.runs_done.load(Ordering::Relaxed),
-            self.runs,
-            start.elapsed().as_secs_f64()
-        );
-        let _ = err.flush();
-    }
-}
+use crate::progress::Runs;
 
 /// The memory the study may hold at once: 3/4 of what is available (`MemAvailable`, or what is
 /// left under the memory limit of this process's cgroup or any above it, v2 or v1, where that is
@@ -107,59 +71,38 @@ fn cgroup_room() -> Option<u64> {
     room
 }
 
-impl deforma::study::Progress for Progress {
+impl deforma::study::Progress for Runs {
     fn steps(&self, steps: u64) {
-        self.done.fetch_add(steps, Ordering::Relaxed);
+        Runs::steps(self, steps);
     }
     fn run_done(&self) {
-        self.runs_done.fetch_add(1, Ordering::Relaxed);
+        Runs::run_done(self);
     }
 }
 
 /// Runs every scene, as many at once as threads and memory allow, one row each (the
-/// library's [`deforma::study::run_all`] under 3/4 of the memory available), with a progress
-/// bar on stderr when it is a terminal.
+/// library's [`deforma::study::run_all`] under 3/4 of the memory available), with the CLI's
+/// progress bar (runs done, all their steps together) on a terminal.
 pub fn run_all(items: &[(Value, Scene)]) -> Vec<Row> {
     let total: u64 = items.iter().map(|(_, s)| s.steps()).sum();
-    let progress = Progress {
-        done: AtomicU64::new(0),
-        total,
-        runs_done: AtomicU64::new(0),
-        runs: items.len(),
-        finished: AtomicBool::new(false),
-    };
-    let tty = std::io::stderr().is_terminal();
-    let start = Instant::now();
-    std::thread::scope(|scope| {
-        if tty {
-            let p = &progress;
-            scope.spawn(move || {
-                while !p.finished.load(Ordering::Relaxed) {
-                    p.draw(start);
-                    std::thread::sleep(Duration::from_millis(100));
-                }
-                p.draw(start);
-                eprintln!();
-            });
-        }
-        let threads = rayon::current_num_threads();
-        let bytes: Vec<u64> = items.iter().map(|(_, s)| net_bytes(s)).collect();
-        let budget = memory_budget();
-        let most = at_once(&bytes, budget, threads);
-        if most < threads.min(items.len()) {
-            let gib = |b: u64| b as f64 / (1u64 << 30) as f64;
-            eprintln!(
-                "study: at most {most} run{} at once (the largest net needs about {:.1} GiB; \
-                 {:.1} GiB of memory may be used)",
-                if most == 1 { "" } else { "s" },
-                gib(bytes.iter().copied().max().unwrap_or(0)),
-                gib(budget)
-            );
-        }
-        let rows = deforma::study::run_all(items, budget, &progress);
-        progress.finished.store(true, Ordering::Relaxed);
-        rows
-    })
+    let progress = Runs::new("study", items.len() as u64, total);
+    let threads = rayon::current_num_threads();
+    let bytes: Vec<u64> = items.iter().map(|(_, s)| net_bytes(s)).collect();
+    let budget = memory_budget();
+    let most = at_once(&bytes, budget, threads);
+    if most < threads.min(items.len()) {
+        let gib = |b: u64| b as f64 / (1u64 << 30) as f64;
+        eprintln!(
+            "study: at most {most} run{} at once (the largest net needs about {:.1} GiB; \
+             {:.1} GiB of memory may be used)",
+            if most == 1 { "" } else { "s" },
+            gib(bytes.iter().copied().max().unwrap_or(0)),
+            gib(budget)
+        );
+    }
+    let rows = deforma::study::run_all(items, budget, &progress);
+    progress.finish();
+    rows
 }
 
 #[cfg(test)]

@@ -448,9 +448,12 @@ fn difference(a: &ShardFile, b: &ShardFile) -> Option<String> {
 /// `deforma study merge DIR... --out DIR`.
 pub fn merge(args: &MergeArgs) -> Result<(), Failure> {
     let mut shards = Vec::with_capacity(args.shards.len());
+    let bar = crate::progress::Bar::new("study merge", args.shards.len() as u64, "shards");
     for d in &args.shards {
         shards.push(read_shard(d)?);
+        bar.inc(1);
     }
+    bar.finish();
     let (first_path, first) = &shards[0];
     for (path, s) in &shards[1..] {
         if let Some(d) = difference(first, s) {
