@@ -58,7 +58,7 @@ impl Contact {
     /// number of contact springs that exist.
     pub fn add_forces(&self, x: &Vec3s, n: usize, f: &mut Vec3s) -> usize {
         let c = [x[0][n], x[1][n], x[2][n]];
-        let [fx, fy, fz] = f;
+        let [fx, fy, fz] = f.split_mut();
         let chunk = |base: usize, rx: &mut [f64], ry: &mut [f64], rz: &mut [f64]| {
             let mut ball = [0.0f64; 3];
             let mut count = 0usize;

@@ -455,7 +455,7 @@ mod tests {
             vec![0.0, 0.0, 0.0, 0.0, 3.0, 0.0],
             vec![0.0, -1.0, 0.0, 0.0, 0.0, 0.0],
         ];
-        (x, v)
+        (Vec3s::from_axes(x), Vec3s::from_axes(v))
     }
 
     #[test]
@@ -481,7 +481,7 @@ mod tests {
                 v: std::array::from_fn(|c| &v[c][3 * r..3 * r + 3]),
                 ball: [1e9; 3],
             };
-            let [ax, ay, az] = &mut acc;
+            let [ax, ay, az] = acc.split_mut();
             let c = a.add_row(
                 &row,
                 [

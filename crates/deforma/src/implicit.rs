@@ -304,7 +304,7 @@ impl ImplicitEuler {
                 out[ax] = 1.0 / dsum[ax];
             }
         };
-        let [dx, dy, dz] = &mut self.inv_diag;
+        let [dx, dy, dz] = self.inv_diag.split_mut();
         let fill_range = |base: usize, ox: &mut [f64], oy: &mut [f64], oz: &mut [f64]| {
             let mut tmp = [0.0; 3];
             for t in 0..ox.len() {
@@ -402,7 +402,7 @@ impl ImplicitEuler {
             }
         }
         block(&mut ball, &to_ground[n], pb);
-        let [ox, oy, oz] = &mut self.q;
+        let [ox, oy, oz] = self.q.split_mut();
         let (ax_, ay_, az_) = (&mut ox[..n], &mut oy[..n], &mut oz[..n]);
         if parallel {
             ax_.par_chunks_mut(nx)

@@ -50,7 +50,7 @@ impl State {
 
 /// Three zeroed arrays of length `n`.
 pub fn zeros3(n: usize) -> Vec3s {
-    [vec![0.0; n], vec![0.0; n], vec![0.0; n]]
+    Vec3s::zeros(n)
 }
 
 /// Something that can be integrated: it gives the accelerations at a state.

@@ -46,5 +46,142 @@ pub use scene::Scene;
 pub use sea::SeaSim;
 pub use sim::{Frame, Simulation};
 
-/// Three arrays, one per axis (x, y, z): the layout of all particle data.
-pub type Vec3s = [Vec<f64>; 3];
+/// Per-particle 3-vectors (positions, velocities, forces) in one buffer, axis-major: all x,
+/// then all y, then all z (`x₀ … xₙ₋₁, y₀ … yₙ₋₁, z₀ … zₙ₋₁`). `v[axis]` is that axis's slice
+/// and `v[axis][i]` particle i's component, as with three arrays; one buffer lets a front end
+/// show the whole set without a copy (an (n, 3) view with strides (1, n) elements).
+///
+/// The buffer is allocated once, by [`Vec3s::zeros`] or [`Vec3s::from_axes`], and never
+/// reallocated: its length is fixed for its life.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Vec3s {
+    /// `3 * n` values, axis-major.
+    data: Vec<f64>,
+    /// Entries per axis.
+    n: usize,
+}
+
+impl Vec3s {
+    /// `n` zero vectors.
+    #[must_use]
+    pub fn zeros(n: usize) -> Vec3s {
+        Vec3s {
+            data: vec![0.0; 3 * n],
+            n,
+        }
+    }
+
+    /// The vectors whose x, y and z components are the three arrays (of one length).
+    ///
+    /// # Panics
+    /// If the three arrays differ in length.
+    #[must_use]
+    pub fn from_axes(axes: [Vec<f64>; 3]) -> Vec3s {
+        let n = axes[0].len();
+        assert!(
+            axes[1].len() == n && axes[2].len() == n,
+            "Vec3s::from_axes: axes of lengths {}, {}, {}",
+            n,
+            axes[1].len(),
+            axes[2].len()
+        );
+        let mut data = Vec::with_capacity(3 * n);
+        for a in axes {
+            data.extend_from_slice(&a);
+        }
+        Vec3s { data, n }
+    }
+
+    /// Entries per axis (the number of vectors).
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// Whether there are no vectors.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// The three axes' slices, borrowed together.
+    #[must_use]
+    pub fn split(&self) -> [&[f64]; 3] {
+        let (x, rest) = self.data.split_at(self.n);
+        let (y, z) = rest.split_at(self.n);
+        [x, y, z]
+    }
+
+    /// The three axes' slices, mutably and together (`let [x, y, z] = v.split_mut();`).
+    pub fn split_mut(&mut self) -> [&mut [f64]; 3] {
+        let (x, rest) = self.data.split_at_mut(self.n);
+        let (y, z) = rest.split_at_mut(self.n);
+        [x, y, z]
+    }
+
+    /// The three axes in order, as slices.
+    pub fn iter(&self) -> std::array::IntoIter<&[f64], 3> {
+        self.split().into_iter()
+    }
+
+    /// The three axes in order, as mutable slices.
+    pub fn iter_mut(&mut self) -> std::array::IntoIter<&mut [f64], 3> {
+        self.split_mut().into_iter()
+    }
+
+    /// The whole buffer, axis-major (`3 * len()` values).
+    #[must_use]
+    pub fn as_slice(&self) -> &[f64] {
+        &self.data
+    }
+
+    /// The whole buffer, axis-major, mutably.
+    pub fn as_mut_slice(&mut self) -> &mut [f64] {
+        &mut self.data
+    }
+
+    /// Vector `i`, `[x, y, z]`.
+    #[must_use]
+    pub fn get(&self, i: usize) -> [f64; 3] {
+        [self[0][i], self[1][i], self[2][i]]
+    }
+}
+
+impl std::ops::Index<usize> for Vec3s {
+    type Output = [f64];
+
+    /// Axis `axis` (0, 1 or 2) as a slice of [`Vec3s::len`] entries.
+    #[inline]
+    fn index(&self, axis: usize) -> &[f64] {
+        assert!(axis < 3, "Vec3s axis {axis} (allowed: 0, 1, 2)");
+        &self.data[axis * self.n..(axis + 1) * self.n]
+    }
+}
+
+impl std::ops::IndexMut<usize> for Vec3s {
+    #[inline]
+    fn index_mut(&mut self, axis: usize) -> &mut [f64] {
+        assert!(axis < 3, "Vec3s axis {axis} (allowed: 0, 1, 2)");
+        &mut self.data[axis * self.n..(axis + 1) * self.n]
+    }
+}
+
+impl<'a> IntoIterator for &'a Vec3s {
+    type Item = &'a [f64];
+    type IntoIter = std::array::IntoIter<&'a [f64], 3>;
+
+    /// The three axes in order (`for axis in &v`).
+    fn into_iter(self) -> Self::IntoIter {
+        self.split().into_iter()
+    }
+}
+
+impl<'a> IntoIterator for &'a mut Vec3s {
+    type Item = &'a mut [f64];
+    type IntoIter = std::array::IntoIter<&'a mut [f64], 3>;
+
+    /// The three axes in order, mutably.
+    fn into_iter(self) -> Self::IntoIter {
+        self.split_mut().into_iter()
+    }
+}

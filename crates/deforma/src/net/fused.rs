@@ -120,7 +120,7 @@ impl FusedScratch {
         {
             return;
         }
-        let row = || [vec![0.0; nx], vec![0.0; nx], vec![0.0; nx]];
+        let row = || Vec3s::zeros(nx);
         self.nx = nx;
         self.band_rows = band_rows;
         self.bands = (0..ny.div_ceil(band_rows))
@@ -223,8 +223,8 @@ impl Net {
             scratch.ghosts.iter_mut().enumerate().for_each(copy);
         }
         // Phase 2: the sweep, each band writing only its own rows.
-        let [x0, x1, x2] = x;
-        let [v0, v1, v2] = v;
+        let [x0, x1, x2] = x.split_mut();
+        let [v0, v1, v2] = v.split_mut();
         let work = |(b, (((band, ghost), sums), own)): BandJob| {
             let b0 = b * band_rows;
             let b1 = (b0 + band_rows).min(ny);
@@ -401,8 +401,8 @@ impl Net {
         let over = if rt == r {
             // Both ends in this row: the far ends' forces go to a row of their own (`h`, added
             // in at integration), so the two ends never alias and the loop vectorises.
-            let [sx, sy, sz] = &mut band.acc[r % 3];
-            let [hx, hy, hz] = &mut band.h;
+            let [sx, sy, sz] = band.acc[r % 3].split_mut();
+            let [hx, hy, hz] = band.h.split_mut();
             let src = [&mut sx[i0..i1], &mut sy[i0..i1], &mut sz[i0..i1]];
             let tgt = [
                 &mut hx[j0..j0 + len],
@@ -421,8 +421,8 @@ impl Net {
                 (2, 1) => (s2, s1),
                 _ => unreachable!("source and target rows differ by 1 or 2"),
             };
-            let [sx, sy, sz] = src;
-            let [tx, ty, tz] = tgt;
+            let [sx, sy, sz] = src.split_mut();
+            let [tx, ty, tz] = tgt.split_mut();
             let src = [&mut sx[i0..i1], &mut sy[i0..i1], &mut sz[i0..i1]];
             let tgt = [
                 &mut tx[j0..j0 + len],
@@ -486,7 +486,7 @@ impl Net {
                 ],
                 ball,
             };
-            let [ax, ay, az] = &mut *acc;
+            let [ax, ay, az] = acc.split_mut();
             band.contacts += terms.add_row(
                 &row,
                 [&mut ax[..], &mut ay[..], &mut az[..]],
@@ -680,9 +680,10 @@ mod tests {
             let n = net.len();
             let (dt, g) = (1e-3, [0.0, -9.81, 0.0]);
             // Reference: the gather kernel plus the contact pass, then symplectic Euler.
-            let mut xb = x.clone();
+            let mut xb = crate::integrate::zeros3(n + 1);
             for a in 0..3 {
-                xb[a].push(ball[a]);
+                xb[a][..n].copy_from_slice(&x[a]);
+                xb[a][n] = ball[a];
             }
             let mut f = crate::integrate::zeros3(n + 1);
             net.add_spring_forces(&x, &v, &mut f);

@@ -213,7 +213,7 @@ impl Net {
     /// Rest positions of every particle, as three arrays.
     pub fn rest_positions(&self) -> Vec3s {
         let n = self.len();
-        let mut r = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+        let mut r = Vec3s::zeros(n);
         for j in 0..self.ny {
             for i in 0..self.nx {
                 let p = self.rest_position(i, j);
@@ -300,7 +300,7 @@ impl Net {
     pub fn add_spring_forces(&self, x: &Vec3s, v: &Vec3s, f: &mut Vec3s) {
         let n = self.len();
         let nx = self.nx;
-        let [fx, fy, fz] = f;
+        let [fx, fy, fz] = f.split_mut();
         let (fx, fy, fz) = (&mut fx[..n], &mut fy[..n], &mut fz[..n]);
         let row = |j: usize, rx: &mut [f64], ry: &mut [f64], rz: &mut [f64]| {
             for fam in &self.families {
