@@ -43,6 +43,8 @@ def main():
     ax2 = ax.twinx()
     ax2.bar(speeds, [r[2] for r in rows], width=40, alpha=0.3, color="C3", label="springs broken")
     ax2.set_ylabel("springs broken")
+    ax.set_zorder(ax2.get_zorder() + 1)  # the line over the bars
+    ax.patch.set_visible(False)
     for v, d, _, o in rows:
         ax.annotate(o.replace("_", " "), (v, d), fontsize=7, rotation=30)
     ax.set_title(f"goal net ({args.layout}) against ball speed")

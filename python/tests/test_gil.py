@@ -2,6 +2,7 @@
 benchmark of two simulations in two threads is python/bench/gil_and_views.py.)"""
 
 import threading
+import time
 
 import deforma
 
@@ -9,32 +10,43 @@ import deforma
 def test_other_threads_run_while_a_simulation_steps():
     sim = deforma.Simulation(deforma.Scene("goal", set={"net.nodes": [150, 150]}))
     sim.step(1)
-    started, done = threading.Event(), threading.Event()
-    ticks_during = []
+    span = []
+    done = threading.Event()
 
     def stepper():
-        started.set()
+        t0 = time.perf_counter()
         sim.step(400)
+        span.extend([t0, time.perf_counter()])
         done.set()
 
     t = threading.Thread(target=stepper)
     t.start()
-    started.wait()
-    ticks = 0
+    beats = []
     while not done.is_set():
-        ticks += 1
-        if ticks % 1000 == 0:
-            ticks_during.append(sim_steps_or_busy(sim))
+        beats.append(time.perf_counter())
+        for _ in range(100):
+            pass
     t.join()
-    # Holding the GIL through the whole step(400) would leave this loop no turn until it
-    # ended; released, the loop counts all the while.
-    assert ticks > 10_000, ticks
+    begin, end = span
+    marks = [begin] + [b for b in beats if begin < b < end] + [end]
+    gap = max(b - a for a, b in zip(marks, marks[1:]))
+    # Holding the GIL through the whole step(400) would leave this thread no turn from the
+    # step's start to its end: one gap as long as the step. Released, it beats all the
+    # while (its gaps are the scheduler's, milliseconds).
+    assert gap < 0.5 * (end - begin), (gap, end - begin, len(marks))
     assert sim.steps == 401
 
 
-def sim_steps_or_busy(sim):
-    # Reading a simulation that another thread is stepping is refused, not torn.
-    try:
-        return sim.steps
-    except RuntimeError:
-        return "busy"
+def test_a_simulation_being_stepped_refuses_other_threads_instead_of_tearing():
+    sim = deforma.Simulation(deforma.Scene("goal", set={"net.nodes": [150, 150]}))
+    t = threading.Thread(target=sim.step, args=(300,))
+    t.start()
+    refused = 0
+    while t.is_alive():
+        try:
+            sim.steps
+        except RuntimeError as e:
+            assert "borrowed" in str(e)
+            refused += 1
+    t.join()
+    assert refused > 0 and sim.steps == 300
