@@ -117,7 +117,11 @@ impl Scene {
     /// the file (``my.toml`` is ``my``), as ``deforma run my.toml`` names it.
     #[staticmethod]
     #[pyo3(signature = (path, *, set = None))]
-    fn from_file(py: Python<'_>, path: PathBuf, set: Option<&Bound<'_, PyDict>>) -> PyResult<Scene> {
+    fn from_file(
+        py: Python<'_>,
+        path: PathBuf,
+        set: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Scene> {
         let shown = path.display().to_string();
         let text = std::fs::read_to_string(&path).map_err(|e| {
             let msg = format!("cannot read scene file {shown}: {e}");

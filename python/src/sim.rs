@@ -261,7 +261,9 @@ impl Simulation {
     fn heights(slf: Bound<'_, Self>) -> PyResult<Bound<'_, PyArray2<f64>>> {
         let me = slf.borrow();
         let s = me.sim.sea().ok_or_else(|| {
-            PyAttributeError::new_err("heights: a goal scene has no sea (its net is Simulation.positions)")
+            PyAttributeError::new_err(
+                "heights: a goal scene has no sea (its net is Simulation.positions)",
+            )
         })?;
         let map = &s.map;
         // SAFETY: the map's arrays belong to this object; `HeightMap::update` writes in place.
