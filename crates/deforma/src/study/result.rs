@@ -1,8 +1,9 @@
 //! A study's result: one row per swept value. The leaf every other part of a study reads
 //! (the runs fill it, the report, the claims and the plots read it).
 
-use deforma::scene::{Integrator, Layout};
 use serde::Serialize;
+
+use crate::scene::{Integrator, Layout};
 
 /// A swept value as it appears in outputs.
 #[derive(Debug, Clone, PartialEq)]
@@ -11,6 +12,9 @@ pub enum Value {
     Num(f64),
     /// Anything else (plotted as a category).
     Text(String),
+    /// One value per key of a study over several keys, in the order of the keys (plotted as a
+    /// category, printed `a × b`, a JSON array).
+    Point(Vec<Value>),
 }
 
 impl Value {
@@ -19,21 +23,14 @@ impl Value {
         match self {
             Value::Num(x) => fmt_num(*x),
             Value::Text(t) => t.clone(),
-        }
-    }
-    fn json(&self) -> serde_json::Value {
-        match self {
-            Value::Num(x) => serde_json::Number::from_f64(*x)
-                .map(serde_json::Value::Number)
-                .unwrap_or(serde_json::Value::Null),
-            Value::Text(t) => serde_json::Value::String(t.clone()),
+            Value::Point(vs) => vs.iter().map(Value::label).collect::<Vec<_>>().join(" × "),
         }
     }
     /// The number, if it is one.
     pub fn num(&self) -> Option<f64> {
         match self {
             Value::Num(x) => Some(*x),
-            Value::Text(_) => None,
+            Value::Text(_) | Value::Point(_) => None,
         }
     }
 }
@@ -51,7 +48,6 @@ pub fn fmt_num(x: f64) -> String {
 #[derive(Debug, Clone, Serialize)]
 pub struct Row {
     /// The swept value.
-    #[serde(serialize_with = "ser_value")]
     pub value: Value,
     /// bounced | caught | passed_through | not_reached | error (see `deforma::goal::Outcome`).
     pub outcome: String,
@@ -85,8 +81,16 @@ pub struct Facts {
     pub integrator: Option<Integrator>,
 }
 
-fn ser_value<S: serde::Serializer>(v: &Value, s: S) -> Result<S::Ok, S::Error> {
-    v.json().serialize(s)
+/// A number as a JSON number (a non-finite one as `null`, as JSON has none), text as a string.
+impl Serialize for Value {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Value::Num(x) if x.is_finite() => s.serialize_f64(*x),
+            Value::Num(_) => s.serialize_none(),
+            Value::Text(t) => s.serialize_str(t),
+            Value::Point(vs) => vs.serialize(s),
+        }
+    }
 }
 
 /// A study's full result.
@@ -94,8 +98,12 @@ fn ser_value<S: serde::Serializer>(v: &Value, s: S) -> Result<S::Ok, S::Error> {
 pub struct StudyResult {
     /// Study name (the key for `--key`).
     pub study: String,
-    /// The swept scene key.
+    /// The swept scene key (the keys joined by ` × ` for a study over several).
     pub key: String,
+    /// The swept keys of a study over several keys, in order (empty for one key); each row's
+    /// value is then a [`Value::Point`] with one value per key.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub keys: Vec<String>,
     /// What a value means, with its unit.
     #[serde(skip)]
     pub axis: String,
@@ -105,7 +113,8 @@ pub struct StudyResult {
     pub sets: Vec<String>,
     /// Simulated seconds of each run.
     pub duration: f64,
-    /// One row per value, in the order of the values.
+    /// One row per value, in the order of the values (over several keys, their cartesian
+    /// product with the first key outermost: see [`super::point`]).
     pub rows: Vec<Row>,
 }
 
