@@ -126,3 +126,13 @@ def scenes() -> dict[str, str]:
 
 def keys() -> dict[str, str]:
     """Every scene key: dotted key -> its description and default, as ``deforma keys`` prints."""
+
+def study(
+    name: str,
+    values: Optional["list[Union[int, float, str]]"] = None,
+    *,
+    set: Optional[Mapping[str, SceneValue]] = None,
+    scene: Optional[Union[str, Scene]] = None,
+    duration: Optional[float] = None,
+) -> "list[dict[str, Any]]":
+    """Run a named study (``deforma study NAME``); its rows as study.json holds them."""

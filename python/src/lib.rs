@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 mod errors;
 mod scene;
 mod sim;
+mod study;
 mod views;
 
 /// Mass–spring goal nets and ocean waves, simulated by the deforma library (Rust).
@@ -23,4 +24,6 @@ mod _deforma {
     use crate::scene::{keys, scenes, Scene};
     #[pymodule_export]
     use crate::sim::Simulation;
+    #[pymodule_export]
+    use crate::study::study;
 }

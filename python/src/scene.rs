@@ -27,7 +27,7 @@ pub struct Scene {
 }
 
 /// A Python value as a TOML value of scene key `key`.
-fn to_toml(key: &str, v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
+pub(crate) fn to_toml(key: &str, v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
     let bad = |why: &str| {
         let shown = v
             .repr()
