@@ -107,7 +107,13 @@ impl Scene {
     #[new]
     #[pyo3(signature = (name = "goal", *, set = None))]
     fn new(name: &str, set: Option<&Bound<'_, PyDict>>) -> PyResult<Scene> {
-        let text = deforma::Scene::builtin_text(name).map_err(scene_err)?;
+        let text = deforma::Scene::builtin_text(name).map_err(|e| {
+            if name.ends_with(".toml") || name.contains('/') {
+                scene_msg(format!("{e}; for a scene file, Scene.from_file({name:?})"))
+            } else {
+                scene_err(e)
+            }
+        })?;
         Ok(Scene {
             scene: build(text, set)?.0,
         })

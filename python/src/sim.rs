@@ -7,7 +7,7 @@ use deforma::goal::{GoalRecorder, GoalSim};
 use deforma::Simulation as Sim;
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray2};
-use pyo3::exceptions::PyAttributeError;
+use pyo3::exceptions::{PyAttributeError, PyValueError};
 use pyo3::prelude::*;
 
 use crate::errors::{scene_err, scene_msg, SimulationError};
@@ -24,8 +24,11 @@ const SLICE: Duration = Duration::from_millis(50);
 /// meanwhile; two simulations in two threads step in parallel). ``positions``,
 /// ``velocities`` and ``heights`` are read-only NumPy views of the live state: no copy is
 /// made, a view shows the state as it is now (it changes as the simulation steps) and stays
-/// valid as long as the array lives. ``summary()`` is the dict ``deforma run NAME --json``
-/// prints, field for field and bit for bit.
+/// valid as long as the array lives (reading one while another thread steps the same
+/// simulation sees a step in progress; copy it, ``np.array(view)``, to keep a state).
+/// ``summary()`` is the dict ``deforma run NAME --json`` prints, field for field and bit for
+/// bit. While one thread steps a simulation, other threads' calls on it raise
+/// ``RuntimeError`` (already borrowed) rather than see it half-stepped.
 ///
 /// Changes go through methods that keep the simulation's invariants: ``set_state`` (write
 /// positions or velocities), ``pin``/``unpin``, ``grab``/``move_grab``/``release``, ``cut``
@@ -53,6 +56,28 @@ impl Simulation {
             Sim::Goal(g) => Ok(g),
             Sim::Sea(_) => Err(no_net(what)),
         }
+    }
+
+    /// Steps `n` times with the GIL released, in stretches, checking for signals between.
+    fn advance(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
+        if let Some(msg) = &self.failed {
+            return Err(SimulationError::new_err(format!(
+                "this simulation stopped: {msg}; build a new Simulation"
+            )));
+        }
+        let mut left = n;
+        while left > 0 {
+            let r = py.detach(|| self.stretch(left));
+            match r {
+                Ok(done) => left -= done,
+                Err(msg) => {
+                    self.failed = Some(msg.clone());
+                    return Err(SimulationError::new_err(msg));
+                }
+            }
+            py.check_signals()?;
+        }
+        Ok(())
     }
 
     /// Steps `n` times (at most `SLICE` of wall time), recording each step; how many it took.
@@ -150,32 +175,20 @@ impl Simulation {
     /// diverges raises ``SimulationError`` naming the step (the CLI's message); the
     /// simulation then refuses further steps. Ctrl-C interrupts it between steps.
     #[pyo3(signature = (n = 1))]
-    fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
-        if let Some(msg) = &self.failed {
-            return Err(SimulationError::new_err(format!(
-                "this simulation stopped: {msg}; build a new Simulation"
+    fn step(&mut self, py: Python<'_>, n: i64) -> PyResult<()> {
+        let Ok(n) = u64::try_from(n) else {
+            return Err(PyValueError::new_err(format!(
+                "step(n = {n}): n is a number of steps >= 0"
             )));
-        }
-        let mut left = n;
-        while left > 0 {
-            let r = py.detach(|| self.stretch(left));
-            match r {
-                Ok(done) => left -= done,
-                Err(msg) => {
-                    self.failed = Some(msg.clone());
-                    return Err(SimulationError::new_err(msg));
-                }
-            }
-            py.check_signals()?;
-        }
-        Ok(())
+        };
+        self.advance(py, n)
     }
 
     /// Steps to the end of the scene's run (``scene.steps`` steps in all) and returns
     /// ``summary()``.
     fn run<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let left = self.scene.steps().saturating_sub(self.sim.steps());
-        self.step(py, left)?;
+        self.advance(py, left)?;
         self.summary(py)
     }
 

@@ -41,6 +41,10 @@ def test_wrong_types_and_unknown_scenes():
         deforma.Scene("gaol")
     with pytest.raises(deforma.SceneError, match="does not parse"):
         deforma.Scene.from_toml("[net\nnodes = 3")
+    with pytest.raises(deforma.SceneError, match=r"for a scene file, Scene.from_file\("):
+        deforma.Scene("my.toml")
+    with pytest.raises(ValueError, match=r"step\(n = -1\): n is a number of steps >= 0"):
+        deforma.Simulation(deforma.Scene("goal")).step(-1)
     with pytest.raises(FileNotFoundError, match="cannot read scene file"):
         deforma.Scene.from_file("/nonexistent/scene.toml")
 
