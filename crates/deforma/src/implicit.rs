@@ -157,14 +157,15 @@ impl ImplicitEuler {
             *m = if w > 0.0 { 1.0 / w } else { 0.0 };
         }
         self.assemble(sys, &s.x, h);
-        let contacts = self.points.to_ball.iter().filter(|c| c[4] != 0.0).count();
 
         // b = M v0 + h (elastic + contact + gravity forces).
         for a in self.b.iter_mut() {
             a.fill(0.0);
         }
         sys.net.add_spring_forces(&s.x, &self.zero, &mut self.b);
-        sys.forces.add_forces(&s.x, &self.zero, n, &mut self.b);
+        // The contact springs that exist (within the activation distance), counted as the
+        // explicit paths count them: a stretched one, which pushes nothing, counts too.
+        let contacts = sys.forces.add_forces(&s.x, &self.zero, n, &mut self.b);
         let mass = &self.mass;
         let gravity = sys.forces.acceleration();
         for (axis, arr) in self.b.iter_mut().enumerate() {

@@ -66,6 +66,42 @@ fn a_contact_spring_pushes_ball_and_particle_apart_by_k_c_rest_minus_d() {
 }
 
 #[test]
+fn a_contact_spring_only_pushes() {
+    // Activation at 80, rest length 51: a particle 60 from the ball's centre has a contact
+    // spring (it counts) that is stretched, and a push-only spring pulls nothing: after a step
+    // from rest, particle and ball are still at rest, on every path. At 40 it pushes.
+    for path in PATHS {
+        for (d, pushes) in [(60.0, false), (40.0, true)] {
+            let mut g = sim(&s(&[
+                "net.nodes=[2,2]",
+                "net.spacing=[200,200]",
+                "net.pinned=[[1,0],[0,1],[1,1]]",
+                "net.stiffness=0",
+                "net.damping=0",
+                "ball.velocity=[0,0,0]",
+                "ball.distance=500",
+                "contact.activation_distance=80",
+                "sim.dt=1e-4",
+                &format!("sim.integrator={path}"),
+            ]));
+            g.set_ball_state([-100.0, -100.0, d], [0.0; 3]).unwrap();
+            g.step().unwrap();
+            assert_eq!(g.contacts(), 1, "{path} at {d}");
+            let (vp, vb) = (g.state().velocity(0)[2], g.ball_velocity()[2]);
+            if pushes {
+                assert!(vp < 0.0 && vb > 0.0, "{path} at {d}: {vp}, {vb}");
+            } else {
+                assert_eq!(
+                    (vp, vb),
+                    (0.0, 0.0),
+                    "{path} at {d}: a stretched contact pulls"
+                );
+            }
+        }
+    }
+}
+
+#[test]
 fn a_ball_in_free_fall_falls_as_each_scheme_says() {
     // The net far away: v = g t exactly on every path; x = ½ g t² times (1 − 1/n) for
     // explicit Euler (velocity lags), (1 + 1/n) for symplectic and backward Euler (velocity
