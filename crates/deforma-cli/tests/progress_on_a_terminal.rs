@@ -312,7 +312,9 @@ fn bench_counts_its_cells() {
         assert!(
             drawn
                 .iter()
-                .any(|s| percent(s).is_some() && s.contains("/6 cells  structural ")),
+                // The cell under way (which one depends on how fast the first second went).
+                .any(|s| percent(s).is_some()
+                    && (s.contains("/6 cells  structural ") || s.contains("/6 cells  shear "))),
             "{drawn:#?}"
         );
     }
