@@ -100,7 +100,12 @@ fn out_writes_summary_and_series_at_exact_frame_times() {
         .collect();
     assert_eq!(rows.len(), 31, "frames 0..=30 of 1 s at 30 fps");
     for (k, r) in rows.iter().enumerate() {
-        assert_eq!(r[0], k as f64 / 30.0, "row {k} is at t = k / fps exactly");
+        // At t = k / fps, printed to a thousandth of a 5 ms step (series.csv's rule).
+        assert!(
+            (r[0] - k as f64 / 30.0).abs() <= 5e-7,
+            "row {k} is at t = k / fps: {}",
+            r[0]
+        );
         // a kinematic ball: on the surface (float offset 30.42 above it), gap ~0
         assert!(r[8] < 1e-6, "gap {}", r[8]);
         assert!(
