@@ -6,9 +6,11 @@ use serde::Serialize;
 use crate::body::BallMode;
 use crate::error::{SceneError, SimError};
 use crate::scene::{Scene, SceneKind};
+use std::sync::Arc;
+
 use crate::waves::{
-    find_rest_point, sample_surface, steepness_sum, surface_height, FloatingBall, HeightMap,
-    SurfaceSample, Wave, WaveSpec,
+    find_rest_point, sample_surface, steepness_sum, surface_height, FloatingBall, HeightMap, Sea,
+    SpectralSea, SpectrumKind, SurfaceSample, Wave, WaveSpec,
 };
 
 /// A sea: waves on a height map, and maybe a floating ball.
@@ -18,6 +20,8 @@ pub struct SeaSim {
     pub waves: Vec<Wave>,
     /// The height map, displaced to [`SeaSim::time`].
     pub map: HeightMap,
+    /// A spectrum sea's realisation (`sea.spectrum`), shared with the map's FFT synthesis.
+    pub spectrum: Option<Arc<SpectralSea>>,
     /// The beach ball, if the scene has a `[ball]`.
     pub ball: Option<FloatingBall>,
     /// Simulated time, s.
@@ -51,17 +55,25 @@ impl SeaSim {
         scene.validate()?;
         let cfg = scene.sea.as_ref().expect("sea scene");
         let waves = cfg.validated_waves();
-        let mut map = HeightMap::new(
-            cfg.resolution[0] as usize,
-            cfg.resolution[1] as usize,
-            cfg.size,
-        );
+        let spectrum = cfg.spectral_sea(-scene.gravity[1]).map(Arc::new);
+        let mut map = match &spectrum {
+            Some(s) => HeightMap::spectral(Arc::clone(s)),
+            None => HeightMap::new(
+                cfg.resolution[0] as usize,
+                cfg.resolution[1] as usize,
+                cfg.size,
+            ),
+        };
         let (lo, hi) = map.update(&waves, 0.0);
+        let surf = Sea {
+            waves: &waves,
+            spectrum: spectrum.as_deref(),
+        };
         let ball = scene.ball.as_ref().map(|b| {
             let mut ball = FloatingBall::from_config(b);
             if ball.mode == BallMode::Kinematic {
-                ball.anchor = find_rest_point(&waves, b.position[0], b.position[2], 0.0).rest;
-                ball.place_kinematic(&waves, 0.0);
+                ball.anchor = find_rest_point(&surf, b.position[0], b.position[2], 0.0).rest;
+                ball.place_kinematic(&surf, 0.0);
                 ball.rotation = [1.0, 0.0, 0.0, 0.0];
             }
             ball
@@ -72,6 +84,7 @@ impl SeaSim {
         let mut sim = SeaSim {
             waves,
             map,
+            spectrum,
             ball,
             time: 0.0,
             dt: scene.sim.dt,
@@ -96,8 +109,12 @@ impl SeaSim {
     pub fn step(&mut self) -> Result<(), SimError> {
         let t0 = self.time;
         let t1 = (self.steps + 1) as f64 * self.dt;
+        let surf = Sea {
+            waves: &self.waves,
+            spectrum: self.spectrum.as_deref(),
+        };
         if let Some(b) = &mut self.ball {
-            advance(b, &self.waves, t0, t1, self.gravity);
+            advance(b, &surf, t0, t1, self.gravity);
         }
         let (lo, hi) = self.map.update(&self.waves, t1);
         self.steps += 1;
@@ -135,19 +152,28 @@ impl SeaSim {
         Ok(())
     }
 
+    /// The whole surface the ball and the point queries read: the waves, and the spectrum's
+    /// strongest modes (see [`crate::waves::fft::SpectralSea::point_modes`]).
+    pub fn surface(&self) -> Sea<'_> {
+        Sea {
+            waves: &self.waves,
+            spectrum: self.spectrum.as_deref(),
+        }
+    }
+
     /// The height of the displaced surface above (x, z) now (see [`crate::waves::find_rest_point`]).
     pub fn surface_height(&self, x: f64, z: f64) -> f64 {
-        surface_height(&self.waves, x, z, self.time)
+        surface_height(&self.surface(), x, z, self.time)
     }
 
     /// The height of the displaced surface above (x, z) at time `t`.
     pub fn surface_height_at(&self, x: f64, z: f64, t: f64) -> f64 {
-        surface_height(&self.waves, x, z, t)
+        surface_height(&self.surface(), x, z, t)
     }
 
     /// The surface above (x, z) now: rest point, point, normal, water velocity.
     pub fn sample(&self, x: f64, z: f64) -> SurfaceSample {
-        sample_surface(&self.waves, x, z, self.time)
+        sample_surface(&self.surface(), x, z, self.time)
     }
 
     /// Vertical distance between where `ball` floats (its centre less
@@ -156,7 +182,7 @@ impl SeaSim {
     /// its resting draft.
     pub fn surface_gap(&self, ball: &FloatingBall, t: f64) -> f64 {
         let p = ball.position;
-        (p[1] - ball.float_offset - surface_height(&self.waves, p[0], p[2], t)).abs()
+        (p[1] - ball.float_offset - surface_height(&self.surface(), p[0], p[2], t)).abs()
     }
 
     /// The ball at time `t` ≥ [`SeaSim::time`] without changing the simulation: a kinematic
@@ -167,7 +193,7 @@ impl SeaSim {
         let mut b = self.ball?;
         advance(
             &mut b,
-            &self.waves,
+            &self.surface(),
             self.time,
             t.max(self.time),
             self.gravity,
@@ -193,6 +219,16 @@ impl SeaSim {
                 height_min: self.height_min,
                 height_max: self.height_max,
                 steepness_sum: steepness_sum(&self.waves),
+                spectrum: self.spectrum.as_ref().map(|s| SpectrumInfo {
+                    kind: s.spectrum.kind,
+                    significant_height: 4.0 * s.m0.sqrt(),
+                    surface_height: 4.0 * (s.energy.max(0.0)).sqrt(),
+                    peak_wavelength: std::f64::consts::TAU / s.spectrum.peak_wavenumber(),
+                    peak_period: std::f64::consts::TAU / s.spectrum.peak_omega(),
+                    choppy_steepness: s.steepness_sum(),
+                    point_modes: s.point_modes.len(),
+                    point_dropped: s.point_dropped,
+                }),
             },
             ball: self.ball.map(|b| BallSummary {
                 mode: b.mode,
@@ -236,7 +272,7 @@ fn check_buoyant_step(b: &FloatingBall, dt: f64, gravity: [f64; 3]) -> Result<()
     ))
 }
 
-fn advance(b: &mut FloatingBall, waves: &[Wave], t0: f64, t1: f64, gravity: [f64; 3]) {
+fn advance(b: &mut FloatingBall, waves: &Sea<'_>, t0: f64, t1: f64, gravity: [f64; 3]) {
     match b.mode {
         BallMode::Kinematic => b.place_kinematic(waves, t1),
         BallMode::Buoyant => {
@@ -277,6 +313,30 @@ pub struct SeaInfo {
     pub height_max: f64,
     /// Σ Q_i A_i W_i (below 1: the surface does not loop).
     pub steepness_sum: f64,
+    /// A spectrum sea's figures (absent for the report's waves).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spectrum: Option<SpectrumInfo>,
+}
+
+/// A spectrum sea in a [`SeaSummary`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpectrumInfo {
+    /// Which spectrum.
+    pub kind: SpectrumKind,
+    /// The target significant height Hs = 4 √m₀ over the grid's modes, units.
+    pub significant_height: f64,
+    /// 4 √(Σ |ĥ|²): the realisation's own, units.
+    pub surface_height: f64,
+    /// 2π / kp, units.
+    pub peak_wavelength: f64,
+    /// 2π / ωp, s.
+    pub peak_period: f64,
+    /// Σ λ k A over the point modes (above 1 the surface may fold: foam).
+    pub choppy_steepness: f64,
+    /// Modes the point queries (the ball) sum.
+    pub point_modes: usize,
+    /// The share of η's variance they leave out.
+    pub point_dropped: f64,
 }
 
 /// The ball part of a [`SeaSummary`].

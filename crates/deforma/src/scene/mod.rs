@@ -87,6 +87,11 @@ pub const BUILTINS: &[(&str, &str)] = &[
         "gerstner-wave",
         include_str!("../../../../scenes/gerstner-wave.toml"),
     ),
+    ("ocean", include_str!("../../../../scenes/ocean.toml")),
+    (
+        "ocean-shallow",
+        include_str!("../../../../scenes/ocean-shallow.toml"),
+    ),
 ];
 
 impl Scene {
@@ -219,7 +224,10 @@ impl Scene {
                         "events act on a net: only a goal scene has them",
                     ));
                 }
-                self.sea.as_ref().expect("sea scene").validate()?;
+                self.sea
+                    .as_ref()
+                    .expect("sea scene")
+                    .validate_in(self.gravity)?;
                 crate::waves::validate_sea_ball(
                     &self.ball_or_default(),
                     self.ball.is_some(),

@@ -4,7 +4,7 @@
 
 use std::f64::consts::PI;
 
-use super::wave::{sample_surface, sum_displacement, sum_velocity, Wave};
+use super::surface::{sample_surface, Surface};
 use crate::body::{BallConfig, BallMode};
 
 /// Default `ball.drag`, 1/s. The drag force is −drag · ρ_w V_sub · (v − u): proportional to
@@ -150,21 +150,27 @@ impl FloatingBall {
 
     /// Kinematic mode: puts the ball on its surface particle at time `t` (centre
     /// `float_offset` above it, velocity the particle's) and rolls it by the horizontal travel.
-    pub fn place_kinematic(&mut self, waves: &[Wave], t: f64) {
+    pub fn place_kinematic<S: Surface + ?Sized>(&mut self, waves: &S, t: f64) {
         let [ax, az] = self.anchor;
-        let d = sum_displacement(waves, ax, az, t);
+        let d = waves.displacement(ax, az, t);
         let to = [ax + d[0], d[1] + self.float_offset, az + d[2]];
         let from = self.position;
         self.roll(from, to);
         self.position = to;
-        self.velocity = sum_velocity(waves, ax, az, t);
+        self.velocity = waves.velocity(ax, az, t);
     }
 
     /// Buoyant mode: one symplectic-Euler step of length `h` from time `t`: the forces at the
     /// start (gravity, Archimedes' −ρ V_sub g from the cap under the tangent plane at the
     /// surface point under the centre, drag relative to the water's velocity there), then
     /// v += h a, x += h v, and the roll by the horizontal travel.
-    pub fn step_buoyant(&mut self, waves: &[Wave], t: f64, h: f64, gravity: [f64; 3]) {
+    pub fn step_buoyant<S: Surface + ?Sized>(
+        &mut self,
+        waves: &S,
+        t: f64,
+        h: f64,
+        gravity: [f64; 3],
+    ) {
         let a = self.acceleration(waves, t, gravity);
         let from = self.position;
         for (k, ak) in a.iter().enumerate() {
@@ -176,7 +182,12 @@ impl FloatingBall {
     }
 
     /// Buoyant mode: the acceleration at time `t`.
-    pub fn acceleration(&self, waves: &[Wave], t: f64, gravity: [f64; 3]) -> [f64; 3] {
+    pub fn acceleration<S: Surface + ?Sized>(
+        &self,
+        waves: &S,
+        t: f64,
+        gravity: [f64; 3],
+    ) -> [f64; 3] {
         let c = self.position;
         let s = sample_surface(waves, c[0], c[2], t);
         let vsub = self.submerged_volume(s.point, s.normal);

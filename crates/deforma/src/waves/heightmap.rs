@@ -8,8 +8,11 @@
 //! in parallel above [`PARALLEL_THRESHOLD`] points; an update allocates nothing unless the list
 //! of waves changed since the last one.
 
+use std::sync::Arc;
+
 use rayon::prelude::*;
 
+use super::fft::{FieldOut, SpectralField, SpectralSea};
 use super::wave::Wave;
 
 /// Points at and above which [`HeightMap::update`] splits the rows over threads.
@@ -28,7 +31,13 @@ pub struct HeightMap {
     pub pos: [Vec<f64>; 3],
     /// Unit normals of the displaced surface, same indexing.
     pub normal: [Vec<f64>; 3],
+    /// det(∂(x, z)/∂(x₀, z₀)): the Jacobian of the horizontal displacement, same indexing (1
+    /// where nothing moves sideways; below 1 where the surface gathers towards a crest, ≤ 0
+    /// where it folds over).
+    pub jacobian: Vec<f64>,
     plan: Plan,
+    /// A spectrum sea's FFT synthesis, when the map is one's.
+    spectral: Option<Box<SpectralField>>,
 }
 
 /// Per-wave constants of a directional or Gerstner wave, for the inner loop.
@@ -75,7 +84,9 @@ impl HeightMap {
             size,
             pos: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
             normal: [vec![0.0; n], vec![1.0; n], vec![0.0; n]],
+            jacobian: vec![1.0; n],
             plan: Plan::default(),
+            spectral: None,
         };
         for k in 0..nz {
             for i in 0..nx {
@@ -85,6 +96,21 @@ impl HeightMap {
             }
         }
         map
+    }
+
+    /// The map of a spectrum sea: its FFT grid of `Nx × Nz` samples over one period, closed
+    /// into a tile of `(Nx + 1) × (Nz + 1)` points (the last row and column repeat the first,
+    /// one period on), displaced by [`HeightMap::update`] through the FFTs.
+    pub fn spectral(sea: Arc<SpectralSea>) -> HeightMap {
+        let [nx, nz] = sea.n;
+        let mut map = HeightMap::new(nx + 1, nz + 1, sea.size);
+        map.spectral = Some(Box::new(SpectralField::new(sea)));
+        map
+    }
+
+    /// The spectrum sea this map synthesises, if it is one's.
+    pub fn spectral_sea(&self) -> Option<&Arc<SpectralSea>> {
+        self.spectral.as_ref().map(|f| &f.sea)
     }
 
     /// Number of points.
@@ -188,7 +214,24 @@ impl HeightMap {
     /// Displaces every point by the sum of `waves` at time `t` and recomputes the normals, in
     /// place. Returns the lowest and highest displaced height. Allocates only when `waves`
     /// differs from the list of the previous update.
+    ///
+    /// A spectrum sea's map ([`HeightMap::spectral`]) is displaced by its FFTs instead, and
+    /// `waves` must be empty (a scene has a spectrum or waves, not both).
     pub fn update(&mut self, waves: &[Wave], t: f64) -> (f64, f64) {
+        if let Some(field) = &mut self.spectral {
+            assert!(
+                waves.is_empty(),
+                "a spectrum sea's height map sums no list of waves"
+            );
+            return field.synthesize(
+                t,
+                FieldOut {
+                    pos: &mut self.pos,
+                    normal: &mut self.normal,
+                    jacobian: &mut self.jacobian,
+                },
+            );
+        }
         if !self.plan.built || self.plan.waves.as_slice() != waves {
             self.build_plan(waves);
         }
@@ -207,7 +250,8 @@ impl HeightMap {
         let plan = &self.plan;
         let [px, py, pz] = &mut self.pos;
         let [qx, qy, qz] = &mut self.normal;
-        let row_job = |(k, (((((px, py), pz), qx), qy), qz)): RowItem<'_>| {
+        let jac = &mut self.jacobian;
+        let row_job = |(k, ((((((px, py), pz), qx), qy), qz), jj)): RowItem<'_>| {
             let z = z0 + k as f64 * dz;
             let rows = RowOut {
                 px,
@@ -216,6 +260,7 @@ impl HeightMap {
                 qx,
                 qy,
                 qz,
+                jj,
             };
             fill_row(plan, k, z, x0, dx, t, rows)
         };
@@ -228,6 +273,7 @@ impl HeightMap {
                 .zip(qx.par_chunks_mut(nx))
                 .zip(qy.par_chunks_mut(nx))
                 .zip(qz.par_chunks_mut(nx))
+                .zip(jac.par_chunks_mut(nx))
                 .enumerate()
                 .map(row_job)
                 .reduce(|| empty, join)
@@ -238,6 +284,7 @@ impl HeightMap {
                 .zip(qx.chunks_mut(nx))
                 .zip(qy.chunks_mut(nx))
                 .zip(qz.chunks_mut(nx))
+                .zip(jac.chunks_mut(nx))
                 .enumerate()
                 .map(row_job)
                 .fold(empty, join)
@@ -251,7 +298,10 @@ type RowItem<'a> = (
     (
         (
             (
-                ((&'a mut [f64], &'a mut [f64]), &'a mut [f64]),
+                (
+                    ((&'a mut [f64], &'a mut [f64]), &'a mut [f64]),
+                    &'a mut [f64],
+                ),
                 &'a mut [f64],
             ),
             &'a mut [f64],
@@ -267,6 +317,7 @@ struct RowOut<'a> {
     qx: &'a mut [f64],
     qy: &'a mut [f64],
     qz: &'a mut [f64],
+    jj: &'a mut [f64],
 }
 
 /// Points per block of the row kernel: the accumulators of a block live on the stack.
@@ -343,6 +394,7 @@ fn fill_row(
             let (a, b, c) = (1.0 - jxx[j], jxz[j], 1.0 - jzz[j]);
             let nx_ = -gz[j] * b - c * gx[j];
             let ny_ = c * a - b * b;
+            out.jj[i] = ny_;
             let nz_ = -b * gx[j] - gz[j] * a;
             let l = (nx_ * nx_ + ny_ * ny_ + nz_ * nz_).sqrt();
             if l > 0.0 {

@@ -49,19 +49,26 @@
 //! ```
 
 mod ball;
+pub mod fft;
 mod heightmap;
 pub mod preset;
+pub mod spectrum;
+mod surface;
 mod wave;
 
 pub use ball::{
     cap_volume, equilibrium_draft, rotate, FloatingBall, DEFAULT_DENSITY_RATIO, DEFAULT_DRAG,
 };
+pub use fft::{SpectralField, SpectralSea};
 pub use heightmap::{HeightMap, PARALLEL_THRESHOLD};
 pub use preset::{Preset, SplitMix64};
-pub use wave::{
-    find_rest_point, normal_from_partials, partials, sample_surface, steepness_sum,
-    sum_displacement, sum_velocity, surface_height, RestPoint, SurfaceSample, Wave, WaveKind,
+pub use spectrum::{Spectrum, SpectrumKind};
+pub use surface::{
+    find_rest_point, sample_surface, surface_height, RestPoint, Sea, Surface, SurfaceSample,
     MAX_ITERATIONS,
+};
+pub use wave::{
+    normal_from_partials, partials, steepness_sum, sum_displacement, sum_velocity, Wave, WaveKind,
 };
 
 use serde::{Deserialize, Serialize};
@@ -291,9 +298,32 @@ pub struct SeaConfig {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub direction: Option<[f64; 2]>,
     /// Preset: half-angle, degrees in [0, 180], of the cone about `sea.direction` in which the
-    /// directions are drawn uniformly. Default 30.
+    /// directions are drawn uniformly. Default 30. Spectrum: the exponent s in [0, 1000] of the
+    /// spreading function cos^{2s}(Δθ / 2). Default 10.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub spread: Option<f64>,
+    /// `"jonswap"`, `"pierson-moskowitz"` or `"phillips"`: a spectrum sea, a random
+    /// realisation of that sea-state spectrum summed by FFTs (absent: the waves and preset).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spectrum: Option<SpectrumKind>,
+    /// Spectrum: wind speed U, units/s (> 0). Default 1000 (10 m/s in centimetres).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_speed: Option<f64>,
+    /// Spectrum: the direction `[x, z]` the wind blows towards, which the waves travel
+    /// along (not zero). Default `[1, 0]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_direction: Option<[f64; 2]>,
+    /// Spectrum, JONSWAP: fetch X, units (> 0). Default 1e7 (100 km in centimetres).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fetch: Option<f64>,
+    /// Spectrum: water depth h, units (> 0); absent = deep water. Finite: the TMA spectrum
+    /// and the dispersion ω² = g k tanh(k h).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub depth: Option<f64>,
+    /// Spectrum: the choppy horizontal displacement's factor λ ≥ 0 (0 = heights only).
+    /// Default 1.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub choppiness: Option<f64>,
 }
 
 impl Default for SeaConfig {
@@ -309,8 +339,43 @@ impl Default for SeaConfig {
             steepness: None,
             direction: None,
             spread: None,
+            spectrum: None,
+            wind_speed: None,
+            wind_direction: None,
+            fetch: None,
+            depth: None,
+            choppiness: None,
         }
     }
+}
+
+/// A spectrum sea's parameters, defaults filled in (the `sea.*` spectrum keys).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SpectrumParams {
+    /// `sea.spectrum`.
+    pub spectrum: SpectrumKind,
+    /// `sea.wind_speed`, units/s.
+    pub wind_speed: f64,
+    /// `sea.wind_direction`.
+    pub wind_direction: [f64; 2],
+    /// `sea.fetch`, units.
+    pub fetch: f64,
+    /// `sea.depth`, units (None: deep).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub depth: Option<f64>,
+    /// `sea.choppiness`.
+    pub choppiness: f64,
+    /// `sea.spread`: the spreading exponent s.
+    pub spread: f64,
+    /// `sea.seed`.
+    pub seed: u64,
+}
+
+/// Most `sea.spread` a spectrum sea takes.
+pub const MAX_SPREAD_EXPONENT: f64 = 1000.0;
+
+fn spectrum_error(key: &str, v: impl std::fmt::Display, what: &str) -> SceneError {
+    SceneError::invalid(key, v, what)
 }
 
 impl SeaConfig {
@@ -339,6 +404,27 @@ impl SeaConfig {
                 "sea.resolution",
                 format!("{:?}", self.resolution),
                 "at most 4096 x 4096 = 16777216 points in all",
+            ));
+        }
+        if self.spectrum.is_some() {
+            return self.validate_spectrum();
+        }
+        let spectral: Vec<&str> = [
+            ("sea.wind_speed", self.wind_speed.is_some()),
+            ("sea.wind_direction", self.wind_direction.is_some()),
+            ("sea.fetch", self.fetch.is_some()),
+            ("sea.depth", self.depth.is_some()),
+            ("sea.choppiness", self.choppiness.is_some()),
+        ]
+        .iter()
+        .filter(|(_, g)| *g)
+        .map(|(k, _)| *k)
+        .collect();
+        if let Some(k) = spectral.first() {
+            return Err(SceneError::invalid(
+                k,
+                "(given)",
+                "only a spectrum sea uses it: set sea.spectrum = \"jonswap\", \"pierson-moskowitz\" or \"phillips\" too",
             ));
         }
         for (i, w) in self.waves.iter().enumerate() {
@@ -394,6 +480,153 @@ impl SeaConfig {
                 "sea.spread",
                 p.spread,
                 "must be in [0, 180] degrees",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The checks of a spectrum sea's keys (`sea.spectrum` is set).
+    fn validate_spectrum(&self) -> Result<(), SceneError> {
+        let name = self.spectrum.map_or("", |s| s.name());
+        if !self.waves.is_empty() {
+            return Err(spectrum_error(
+                "sea.waves",
+                format!("({} given)", self.waves.len()),
+                &format!("a spectrum sea (sea.spectrum = \"{name}\") has no list of waves: remove sea.waves or sea.spectrum"),
+            ));
+        }
+        if let Some(p) = self.preset {
+            return Err(spectrum_error(
+                "sea.preset",
+                format!("{:?}", p.name()),
+                &format!("a spectrum sea (sea.spectrum = \"{name}\") draws its own waves: remove sea.preset or sea.spectrum"),
+            ));
+        }
+        for (k, given) in [
+            ("sea.count", self.count.is_some()),
+            ("sea.kind", self.kind.is_some()),
+            ("sea.steepness", self.steepness.is_some()),
+            ("sea.direction", self.direction.is_some()),
+        ] {
+            if given {
+                return Err(spectrum_error(
+                    k,
+                    "(given)",
+                    "only a preset uses it; a spectrum sea has sea.wind_speed, sea.wind_direction, sea.fetch, sea.depth, sea.choppiness, sea.spread and sea.seed",
+                ));
+            }
+        }
+        let p = self.spectrum_params();
+        if !(p.wind_speed.is_finite() && p.wind_speed > 0.0) {
+            return Err(spectrum_error(
+                "sea.wind_speed",
+                crate::check::num(p.wind_speed),
+                "must be a finite number > 0 (units/s: 1000 is 10 m/s when units are centimetres)",
+            ));
+        }
+        let d = p.wind_direction;
+        if !(d.iter().all(|c| c.is_finite()) && (d[0] != 0.0 || d[1] != 0.0)) {
+            return Err(spectrum_error(
+                "sea.wind_direction",
+                format!("{d:?}"),
+                "must be a finite, non-zero [x, z] (the direction the wind blows towards)",
+            ));
+        }
+        if self.fetch.is_some() && p.spectrum != SpectrumKind::Jonswap {
+            return Err(spectrum_error(
+                "sea.fetch",
+                crate::check::num(p.fetch),
+                &format!("only the jonswap spectrum has a fetch (sea.spectrum = \"{name}\" is fully developed)"),
+            ));
+        }
+        if !(p.fetch.is_finite() && p.fetch > 0.0) {
+            return Err(spectrum_error(
+                "sea.fetch",
+                crate::check::num(p.fetch),
+                "must be a finite number > 0 (units: 1e7 is 100 km when units are centimetres)",
+            ));
+        }
+        if let Some(h) = p.depth {
+            if !(h.is_finite() && h > 0.0) {
+                return Err(spectrum_error(
+                    "sea.depth",
+                    crate::check::num(h),
+                    "must be a finite number > 0 (units); leave it out for deep water",
+                ));
+            }
+        }
+        if !(p.choppiness.is_finite() && p.choppiness >= 0.0) {
+            return Err(spectrum_error(
+                "sea.choppiness",
+                crate::check::num(p.choppiness),
+                "must be a finite number >= 0 (0 = heights only; about 1 is Tessendorf's)",
+            ));
+        }
+        if !(p.spread.is_finite() && (0.0..=MAX_SPREAD_EXPONENT).contains(&p.spread)) {
+            return Err(spectrum_error(
+                "sea.spread",
+                crate::check::num(p.spread),
+                "a spectrum sea's spread is the exponent s of cos^2s(Δθ/2), in [0, 1000] (0: all directions alike; larger: narrower about the wind)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// A spectrum sea's parameters, defaults filled in (whether or not a spectrum is set).
+    pub fn spectrum_params(&self) -> SpectrumParams {
+        SpectrumParams {
+            spectrum: self.spectrum.unwrap_or(SpectrumKind::Jonswap),
+            wind_speed: self.wind_speed.unwrap_or(1000.0),
+            wind_direction: self.wind_direction.unwrap_or([1.0, 0.0]),
+            fetch: self.fetch.unwrap_or(1e7),
+            depth: self.depth,
+            choppiness: self.choppiness.unwrap_or(1.0),
+            spread: self.spread.unwrap_or(10.0),
+            seed: self.seed.unwrap_or(1),
+        }
+    }
+
+    /// The spectrum of a validated spectrum sea under gravity of size `g` (units/s²), or None
+    /// when the sea has no `sea.spectrum`.
+    pub fn spectrum_of(&self, g: f64) -> Option<Spectrum> {
+        self.spectrum?;
+        let p = self.spectrum_params();
+        Some(Spectrum::new(
+            p.spectrum,
+            g,
+            p.wind_speed,
+            p.wind_direction,
+            p.fetch,
+            p.depth,
+            p.spread,
+        ))
+    }
+
+    /// The realisation of a validated spectrum sea (None without `sea.spectrum`).
+    pub fn spectral_sea(&self, g: f64) -> Option<SpectralSea> {
+        let s = self.spectrum_of(g)?;
+        let p = self.spectrum_params();
+        Some(SpectralSea::new(
+            s,
+            [self.resolution[0] as usize, self.resolution[1] as usize],
+            self.size,
+            p.choppiness,
+            p.seed,
+        ))
+    }
+
+    /// Checks the section against the scene's `gravity` too: a spectrum sea needs gravity
+    /// pointing down −y (its waves' dispersion and the spectra are written in g).
+    pub fn validate_in(&self, gravity: [f64; 3]) -> Result<(), SceneError> {
+        self.validate()?;
+        if self.spectrum.is_some()
+            && (gravity[0] != 0.0 || gravity[2] != 0.0 || !(gravity[1] < 0.0))
+        {
+            return Err(SceneError::invalid(
+                "gravity",
+                format!("{gravity:?}"),
+                "a spectrum sea needs gravity pointing down -y, e.g. gravity = [0, -981, 0] \
+                 (units/s²; 981 when units are centimetres): its waves' speeds follow from it",
             ));
         }
         Ok(())
@@ -576,10 +809,16 @@ pub const SEA_KEYS: &[(&str, &str)] = &[
     ("sea.resolution", "grid points [nx, nz], each >= 2, at most 4096 x 4096 in all"),
     ("sea.preset", "calm | rough: draw sea.count waves from the report's table (with sea.waves too, both are simulated: the list, then the draws)"),
     ("sea.count", "preset: number of waves drawn, 1..=1024"),
-    ("sea.seed", "preset: seed of the draws, 0..=18446744073709551615"),
+    ("sea.seed", "preset or spectrum: seed of the draws, 0..=18446744073709551615"),
     ("sea.kind", "preset: kind of the waves drawn: directional | radial | gerstner"),
     ("sea.steepness", "preset: total Gerstner steepness S in [0, 1], Q_i = min(1, S / (N A_i W_i)); gerstner only"),
     ("sea.direction", "preset: mean wave direction D [x, z]; crests travel towards -D"),
-    ("sea.spread", "preset: half-angle of the cone of directions, degrees in [0, 180]"),
+    ("sea.spread", "preset: half-angle of the cone of directions, degrees in [0, 180]; spectrum: the exponent s of the spreading cos^2s(dtheta/2), in [0, 1000] (default 10)"),
+    ("sea.spectrum", "jonswap | pierson-moskowitz | phillips: a spectrum sea summed by FFTs over the periodic sea.size, sea.resolution samples a side (absent: sea.waves and sea.preset)"),
+    ("sea.wind_speed", "spectrum: wind speed, units/s (1000 = 10 m/s in centimetres)"),
+    ("sea.wind_direction", "spectrum: direction [x, z] the wind blows towards; the waves travel along it"),
+    ("sea.fetch", "spectrum, jonswap: fetch, units (1e7 = 100 km in centimetres)"),
+    ("sea.depth", "spectrum: water depth, units (absent: deep water); finite: TMA spectrum and w^2 = g k tanh(k h)"),
+    ("sea.choppiness", "spectrum: factor of the choppy horizontal displacement, >= 0 (0 = heights only)"),
     ("sea.waves", "list of waves: kind, amplitude, wavelength, speed, direction | epicentre, steepness"),
 ];
