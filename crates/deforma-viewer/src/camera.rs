@@ -65,6 +65,11 @@ pub fn camera(viewport: Viewport, pos: Vec3, target: Vec3, far: f32) -> Camera {
     )
 }
 
+/// A spectrum sea's view: its elevation, degrees.
+pub const SPECTRUM_ELEVATION: f32 = 18.0;
+/// A spectrum sea's view: its distance over a report sea's.
+pub const SPECTRUM_DISTANCE_FACTOR: f32 = 2.5;
+
 /// Where the camera starts for a scene and its simulation: eye, target, far plane.
 pub fn home(scene: &Scene, sim: &Simulation) -> (Vec3, Vec3, f32) {
     match scene.kind() {
@@ -76,7 +81,13 @@ pub fn home(scene: &Scene, sim: &Simulation) -> (Vec3, Vec3, f32) {
             let size = scene.sea.as_ref().map_or([4000.0; 2], |c| c.size);
             let waves = sim.sea().map_or(&[][..], |s| &s.waves[..]);
             let ball = sim.frame().ball.map(|b| (b.centre, b.radius));
-            let o = sea_orbit(size, waves, ball);
+            let mut o = sea_orbit(size, waves, ball);
+            if sim.sea().is_some_and(|s| s.spectrum.is_some()) {
+                // A spectrum sea's waves are many and small beside its swell: farther and
+                // lower, so that they and the horizon's sky reflection show.
+                o.elevation = SPECTRUM_ELEVATION;
+                o.distance *= SPECTRUM_DISTANCE_FACTOR;
+            }
             let far = (size[0].max(size[1]) as f32 * 4.0).max(o.distance * 20.0);
             (o.eye(), o.target, far)
         }

@@ -210,13 +210,14 @@ pub fn beach_ball_mesh() -> CpuMesh {
     }
 }
 
-/// The sea's height map as a mesh (positions, normals, triangles).
-pub fn sea_mesh(map: &deforma::waves::HeightMap, lo: f64, hi: f64) -> CpuMesh {
+/// The sea's height map as a mesh (positions, normals, triangles), coloured as water seen
+/// from `eye` ([`water_srgb`]).
+pub fn sea_mesh(map: &deforma::waves::HeightMap, lo: f64, hi: f64, eye: Vec3) -> CpuMesh {
     let indices: Vec<u32> = map.triangles().flat_map(|t| t.map(|i| i as u32)).collect();
     CpuMesh {
         positions: Positions::F32(sea_positions(map)),
         normals: Some(sea_normals(map)),
-        colors: Some(sea_srgb(map, lo, hi)),
+        colors: Some(water_srgb(map, lo, hi, eye)),
         indices: Indices::U32(indices),
         ..Default::default()
     }
@@ -238,28 +239,136 @@ pub fn sea_normals(map: &deforma::waves::HeightMap) -> Vec<Vec3> {
         .collect()
 }
 
-/// Vertex colours of the sea by height, from deep blue in the troughs to pale blue-green at
-/// the crests, over the height range `[lo, hi]`.
-pub fn sea_srgb(map: &deforma::waves::HeightMap, lo: f64, hi: f64) -> Vec<Srgba> {
-    let deep = [12.0, 60.0, 120.0];
-    let crest = [130.0, 200.0, 215.0];
+/// The viewer's look of water, the same model as the CLI's renders
+/// (`crates/deforma-cli/src/render/water.rs`): the sky ([`sky`]) reflected by Schlick's
+/// Fresnel term (water's F₀ = 0.02) over the water's own deep colour, the sun's highlight
+/// (the sun's disc in the reflected sky), and foam where the map's Jacobian
+/// det ∂(x, z)/∂(x₀, z₀) falls below [`FOAM_START`]. Colours are linear RGB.
+pub mod water {
+    use three_d::{vec3, InnerSpace, Vec3};
+
+    /// Towards the sun (unit): the key light's direction, reversed.
+    pub fn sun() -> Vec3 {
+        vec3(0.4, 0.8, 0.6).normalize()
+    }
+    /// The sky at the zenith.
+    pub const ZENITH: [f32; 3] = [0.20, 0.42, 0.78];
+    /// The sky at the horizon.
+    pub const HORIZON: [f32; 3] = [0.70, 0.80, 0.92];
+    /// Water seen straight down.
+    pub const DEEP: [f32; 3] = [0.015, 0.11, 0.20];
+    /// Light scattered back near the crests.
+    pub const SCATTER: [f32; 3] = [0.05, 0.36, 0.40];
+    /// Foam.
+    pub const FOAM: [f32; 3] = [0.93, 0.95, 0.97];
+    /// Jacobian at which foam starts.
+    pub const FOAM_START: f32 = 0.55;
+    /// Jacobian at which the foam is whole.
+    pub const FOAM_FULL: f32 = 0.15;
+    /// Water's reflectance at normal incidence.
+    pub const F0: f32 = 0.02;
+
+    fn mix(a: [f32; 3], b: [f32; 3], t: f32) -> [f32; 3] {
+        [
+            a[0] + (b[0] - a[0]) * t,
+            a[1] + (b[1] - a[1]) * t,
+            a[2] + (b[2] - a[2]) * t,
+        ]
+    }
+
+    /// The sky along unit direction `d` (sRGB-ish 0..1, may exceed 1 at the sun).
+    pub fn sky(d: Vec3) -> [f32; 3] {
+        let base = if d.y >= 0.0 {
+            mix(ZENITH, HORIZON, (1.0 - d.y).powi(3))
+        } else {
+            mix(mix(DEEP, SCATTER, 0.3), HORIZON, 0.85 * (1.0 + d.y).powi(8))
+        };
+        let s = d.dot(sun()).max(0.0);
+        let glow = 0.25 * s.powi(8) + 2.5 * s.powf(1200.0);
+        [base[0] + glow, base[1] + 0.95 * glow, base[2] + 0.8 * glow]
+    }
+
+    /// The foam share at Jacobian `j`.
+    pub fn foam(j: f32) -> f32 {
+        ((FOAM_START - j) / (FOAM_START - FOAM_FULL)).clamp(0.0, 1.0)
+    }
+
+    /// Water with unit normal `n`, seen along `to_eye` (unit, towards the eye), `crest` in
+    /// [0, 1] its height on the waves, `j` the Jacobian there.
+    pub fn shade(n: Vec3, to_eye: Vec3, crest: f32, j: f32) -> [f32; 3] {
+        let n = if n.dot(to_eye) < 0.0 { -n } else { n };
+        let cos = n.dot(to_eye).clamp(0.0, 1.0);
+        let fresnel = F0 + (1.0 - F0) * (1.0 - cos).powi(5);
+        let r = (n * (2.0 * cos) - to_eye).normalize();
+        let reflected = sky(vec3(r.x, r.y.abs(), r.z));
+        let lambert = n.dot(sun()).max(0.0);
+        let body = mix(DEEP, SCATTER, crest * crest * (0.4 + 0.6 * lambert));
+        let mut c = mix(body, reflected, fresnel);
+        let f = foam(j);
+        if f > 0.0 {
+            let lit = 0.55 + 0.45 * lambert;
+            c = mix(c, [FOAM[0] * lit, FOAM[1] * lit, FOAM[2] * lit], f);
+        }
+        c
+    }
+}
+
+fn to_srgba(c: [f32; 3]) -> Srgba {
+    let b = |v: f32| (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8;
+    Srgba::new(b(c[0]), b(c[1]), b(c[2]), 255)
+}
+
+/// Vertex colours of the sea as water seen from `eye` ([`water::shade`]), `[lo, hi]` the
+/// height range (the crests scatter more light).
+pub fn water_srgb(map: &deforma::waves::HeightMap, lo: f64, hi: f64, eye: Vec3) -> Vec<Srgba> {
     let span = (hi - lo).max(1e-9);
-    map.pos[1]
-        .iter()
-        .map(|&y| {
-            let t = ((y - lo) / span).clamp(0.0, 1.0).powf(1.5);
-            let c = |k: usize| (deep[k] + (crest[k] - deep[k]) * t) as u8;
-            Srgba::new(c(0), c(1), c(2), 255)
+    (0..map.pos[0].len())
+        .map(|i| {
+            let p = vec3(
+                map.pos[0][i] as f32,
+                map.pos[1][i] as f32,
+                map.pos[2][i] as f32,
+            );
+            let n = vec3(
+                map.normal[0][i] as f32,
+                map.normal[1][i] as f32,
+                map.normal[2][i] as f32,
+            );
+            let to_eye = (eye - p).normalize();
+            let crest = ((map.pos[1][i] - lo) / span).clamp(0.0, 1.0) as f32;
+            to_srgba(water::shade(n, to_eye, crest, map.jacobian[i] as f32))
         })
         .collect()
 }
 
-/// [`sea_srgb`] in linear RGB, as three-d's vertex buffers hold colours.
-pub fn sea_colours(map: &deforma::waves::HeightMap, lo: f64, hi: f64) -> Vec<Vec4> {
-    sea_srgb(map, lo, hi)
+/// [`water_srgb`] in linear RGB, as three-d's vertex buffers hold colours.
+pub fn water_colours(map: &deforma::waves::HeightMap, lo: f64, hi: f64, eye: Vec3) -> Vec<Vec4> {
+    water_srgb(map, lo, hi, eye)
         .iter()
         .map(Srgba::to_linear_srgb)
         .collect()
+}
+
+/// A unit sphere coloured as the sky seen from its centre ([`water::sky`]): the dome drawn
+/// behind a sea, centred on the eye.
+pub fn sky_mesh() -> CpuMesh {
+    let mut m = CpuMesh::sphere(48);
+    let colours = match &m.positions {
+        Positions::F32(p) => p
+            .iter()
+            .map(|v| to_srgba(water::sky(v.normalize())))
+            .collect(),
+        Positions::F64(p) => p
+            .iter()
+            .map(|v| {
+                to_srgba(water::sky(
+                    vec3(v.x as f32, v.y as f32, v.z as f32).normalize(),
+                ))
+            })
+            .collect(),
+    };
+    m.colors = Some(colours);
+    m
 }
 
 /// How the goal net is drawn.

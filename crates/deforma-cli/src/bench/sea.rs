@@ -1,10 +1,14 @@
 //! `deforma bench --sea`: the sea's cost. For each map resolution and wave count it times
 //! [`SeaSim::step`] on the built-in `rough-sea` scene (the height map displaced by the
-//! preset's Gerstner waves, its normals, and the beach ball) and prints updates per second.
+//! preset's Gerstner waves, its normals, and the beach ball) and prints updates per second;
+//! then, for each resolution, the spectrum sea of the built-in `ocean` scene: its height map's
+//! FFT synthesis ([`HeightMap::update`] on a spectral map) with the choppy displacement and
+//! with heights only, normals and Jacobian included.
 
 use std::fmt::Write as _;
 
 use deforma::sea::SeaSim;
+use deforma::waves::HeightMap;
 use serde::Serialize;
 
 use super::common::{in_pool, sample, BenchArgs};
@@ -16,6 +20,13 @@ pub const TIMED: &str = "SeaSim::step() on the built-in scene `rough-sea` (Gerst
 the beach ball riding it) with sea.resolution and sea.count swapped in: every node's displaced \
 position and analytic normal, in place, and the ball; after one warm-up sample, the median over \
 samples of (sample time / steps)";
+
+/// What the spectrum rows time.
+pub const TIMED_SPECTRUM: &str = "HeightMap::update() of the built-in scene `ocean`'s spectrum \
+sea (JONSWAP) with sea.resolution swapped in: the spectrum advanced to t (one e^{iwt} per mode), \
+the inverse 2-D FFTs (4 with the choppy displacement: height, slopes, horizontal displacement, \
+its Jacobian; 2 with sea.choppiness = 0), every node's position, normal and Jacobian; the \
+median over samples of (sample time / updates)";
 
 const DEFAULT_RESOLUTIONS: [usize; 3] = [256, 512, 1024];
 const DEFAULT_WAVES: [usize; 3] = [1, 4, 16];
@@ -41,6 +52,21 @@ pub struct SeaCell {
     pub steps_per_sample: u64,
 }
 
+/// One resolution of the spectrum sea.
+#[derive(Debug, Clone, Serialize)]
+pub struct SpectrumCell {
+    /// FFT samples along each side.
+    pub resolution: usize,
+    /// Updates per second with the choppy displacement (sea.choppiness = 1).
+    pub choppy_updates_per_s: f64,
+    /// Updates per second with heights only (sea.choppiness = 0).
+    pub heights_updates_per_s: f64,
+    /// Median wall time of one choppy update, s.
+    pub choppy_time_per_update_s: f64,
+    /// Updates per sample.
+    pub steps_per_sample: u64,
+}
+
 /// The whole result (the JSON of `--sea --json`).
 #[derive(Debug, Clone, Serialize)]
 pub struct SeaResult {
@@ -50,6 +76,53 @@ pub struct SeaResult {
     pub threads: usize,
     /// The cells, resolutions outer.
     pub cells: Vec<SeaCell>,
+    /// What the spectrum rows time.
+    pub timed_spectrum: &'static str,
+    /// The spectrum sea, one row per resolution.
+    pub spectrum: Vec<SpectrumCell>,
+}
+
+/// Median seconds per update of the `ocean` scene's map at `res` with choppiness `chop`.
+fn time_spectrum(
+    res: usize,
+    chop: f64,
+    steps: u64,
+    args: &BenchArgs,
+) -> Result<(f64, u64), Failure> {
+    // The `--set` overrides are the Gerstner rows' (a preset's keys do not apply to a
+    // spectrum sea).
+    let set = vec![
+        format!("sea.resolution=[{res},{res}]"),
+        format!("sea.choppiness={chop}"),
+    ];
+    let scene = load_scene("ocean", &set)?;
+    let sim = SeaSim::new(&scene)?;
+    let mut map: HeightMap = sim.map.clone();
+    let dt = sim.dt;
+    let mut t = 0.0;
+    let (med, _) = sample(steps, args.samples, |k| {
+        for _ in 0..k {
+            t += dt;
+            std::hint::black_box(map.update(&[], t));
+        }
+        Ok(())
+    })?;
+    Ok((med, steps))
+}
+
+fn spectrum_cell(res: usize, args: &BenchArgs) -> Result<SpectrumCell, Failure> {
+    let steps = args
+        .steps
+        .unwrap_or_else(|| (30_000_000 / (res * res).max(1)).clamp(2, 1000) as u64);
+    let (choppy, steps) = time_spectrum(res, 1.0, steps, args)?;
+    let (heights, _) = time_spectrum(res, 0.0, steps, args)?;
+    Ok(SpectrumCell {
+        resolution: res,
+        choppy_updates_per_s: 1.0 / choppy,
+        heights_updates_per_s: 1.0 / heights,
+        choppy_time_per_update_s: choppy,
+        steps_per_sample: steps,
+    })
 }
 
 fn parse_list(
@@ -130,10 +203,16 @@ fn bench_sea(args: &BenchArgs, res: &[usize], waves: &[usize]) -> Result<SeaResu
             cells.push(time_cell(r, w, args)?);
         }
     }
+    let spectrum = res
+        .iter()
+        .map(|&r| spectrum_cell(r, args))
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(SeaResult {
         timed: TIMED,
         threads: rayon::current_num_threads(),
         cells,
+        timed_spectrum: TIMED_SPECTRUM,
+        spectrum,
     })
 }
 
@@ -172,5 +251,24 @@ fn tables(r: &SeaResult) -> String {
     table(&mut s, "NANOSECONDS PER NODE AND WAVE", &|c| {
         format!("{:.2}", c.ns_per_node_wave)
     });
+    if !r.spectrum.is_empty() {
+        let _ = writeln!(s, "\nspectrum sea: {}", r.timed_spectrum);
+        let _ = writeln!(s, "\nSPECTRUM SEA: UPDATES PER SECOND");
+        let _ = writeln!(
+            s,
+            "{:<18}{:>18}{:>18}{:>14}",
+            "resolution", "choppy + normals", "heights + normals", "ms (choppy)"
+        );
+        for c in &r.spectrum {
+            let _ = writeln!(
+                s,
+                "{:<18}{:>18.1}{:>18.1}{:>14.3}",
+                format!("{0} x {0}", c.resolution),
+                c.choppy_updates_per_s,
+                c.heights_updates_per_s,
+                c.choppy_time_per_update_s * 1e3
+            );
+        }
+    }
     s
 }

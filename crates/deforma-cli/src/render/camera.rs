@@ -133,6 +133,16 @@ impl Camera {
         })
     }
 
+    /// The unit direction of the view ray through image point (x, y).
+    pub fn ray(&self, x: f64, y: f64) -> [f64; 3] {
+        let (u, v) = (x - self.centre[0], self.centre[1] - y);
+        normalize([
+            self.focal * self.forward[0] + u * self.right[0] + v * self.up[0],
+            self.focal * self.forward[1] + u * self.right[1] + v * self.up[1],
+            self.focal * self.forward[2] + u * self.right[2] + v * self.up[2],
+        ])
+    }
+
     /// The direction from `p` to the eye, unit length.
     pub fn towards_eye(&self, p: [f64; 3]) -> [f64; 3] {
         normalize(sub(self.eye, p))

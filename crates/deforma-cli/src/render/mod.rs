@@ -5,7 +5,8 @@
 //! load (the library's `SpringLaw::load`: pale blue-grey at rest, yellow at half the break
 //! force, red about to break; broken springs are gone), pinned
 //! particles as orange dots, the ball as a shaded beach ball whose segments turn with its body
-//! frame, the sea as a lit, shaded mesh, and a caption with the time and the key figures.
+//! frame, the sea as water (a sky gradient, its Fresnel reflection, the sun's highlight and foam where
+//! the surface gathers: [`water`]), and a caption with the time and the key figures.
 //! Pictures are drawn at twice the size and averaged down (2 × 2 supersampling), which
 //! anti-aliases lines and edges alike (pictures over 2560 × 1440 are drawn at their size).
 //! [`FrameSink`] is the `--render` output: it draws each output frame and encodes it.
@@ -16,6 +17,7 @@ pub mod font;
 pub mod paint;
 pub mod raster;
 pub mod scene;
+pub mod water;
 
 use std::io::{BufWriter, Write as _};
 use std::path::PathBuf;
@@ -97,8 +99,9 @@ pub fn default_orbit(scene: &Scene) -> Orbit {
             }
             Orbit {
                 azimuth: 30.0,
-                // Steep enough that crests seldom hide the ball, even on a rough sea.
-                elevation: 50.0,
+                // Low enough that the horizon and the sky's reflection show, high enough that
+                // crests seldom hide the ball, even on a rough sea.
+                elevation: 30.0,
                 distance,
                 target,
             }

@@ -52,6 +52,17 @@ impl Canvas {
         self.depth.fill(0.0);
     }
 
+    /// Fills row `y` with colour `c` (depth untouched).
+    pub fn fill_row(&mut self, y: usize, c: Rgb) {
+        let w = self.width;
+        self.color[y * w..(y + 1) * w].fill(c);
+    }
+
+    /// Clears the depth buffer: nothing drawn yet.
+    pub fn clear_depth(&mut self) {
+        self.depth.fill(0.0);
+    }
+
     /// The colour at pixel (x, y).
     #[cfg(test)]
     pub fn pixel(&self, x: usize, y: usize) -> Rgb {

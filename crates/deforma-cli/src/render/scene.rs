@@ -7,30 +7,24 @@ use deforma::{Frame, Simulation};
 use rayon::prelude::*;
 
 use super::paint::{tension_colour, Painter};
-use super::raster::{self, Rgb};
-
-/// The sky the water reflects.
-pub const SEA_SKY: Rgb = [0.70, 0.80, 0.92];
-/// Water in the troughs.
-pub const SEA_DEEP: Rgb = [0.02, 0.16, 0.32];
-/// Water on the crests.
-pub const SEA_CREST: Rgb = [0.16, 0.50, 0.60];
+use super::raster::Rgb;
+use super::water;
 
 /// Pinned particles.
 pub const PINNED: Rgb = [1.0, 0.55, 0.12];
 
-/// Draws `frame` on the painter's canvas, lines `lw` canvas pixels wide: a sky over a sea, a
-/// night over a net; then the sea surface, the net (on a floor grid) and the ball.
+/// Draws `frame` on the painter's canvas, lines `lw` canvas pixels wide: the sky over a sea
+/// (the view rays' own), a night over a net; then the sea surface, the net (on a floor grid)
+/// and the ball.
 pub fn draw(p: &mut Painter, frame: &Frame<'_>, lw: f32) {
     if frame.sea.is_some() {
-        p.canvas
-            .clear_gradient([0.36, 0.56, 0.84], [0.82, 0.88, 0.93]);
+        water::paint_sky(&mut p.canvas, &p.cam);
     } else {
         p.canvas
             .clear_gradient([0.10, 0.12, 0.17], [0.20, 0.23, 0.29]);
     }
     if let Some(map) = frame.sea {
-        sea(p, map, lw * 0.6);
+        sea(p, map);
     }
     if let Some(n) = &frame.net {
         net(p, n, lw);
@@ -80,48 +74,24 @@ fn height_range(map: &HeightMap) -> (f64, f64) {
     (lo, hi)
 }
 
-/// The sea surface, lit and shaded, with a faint grid `lw` wide over it.
-fn sea(p: &mut Painter, map: &HeightMap, lw: f32) {
+/// The sea surface as water ([`water::water`]: the sky's Fresnel reflection over the water's
+/// own colour, the sun's highlight, foam where the map's Jacobian is low), per vertex.
+fn sea(p: &mut Painter, map: &HeightMap) {
     let n = map.nx * map.nz;
     let (lo, hi) = height_range(map);
     let span = (hi - lo).max(1e-9);
-    // Colour per vertex: deep blue in the troughs to a lighter green-blue on the crests,
-    // Lambert-lit with a sun glint.
     let shading = &*p;
     let colours: Vec<Rgb> = (0..n)
         .into_par_iter()
         .map(|k| {
             let q = map.position(k);
             let nn = [map.normal[0][k], map.normal[1][k], map.normal[2][k]];
-            let h = ((q[1] - lo) / span) as f32;
-            let base = raster::mix(SEA_DEEP, SEA_CREST, h * h);
-            let lit = shading.shade(base, q, nn, 0.6, 80.0);
-            // Fresnel: grazing views reflect the sky.
-            let e = shading.cam.towards_eye(q);
-            let facing = (nn[0] * e[0] + nn[1] * e[1] + nn[2] * e[2]).abs().min(1.0);
-            let f = (1.0 - facing).powi(4) as f32;
-            raster::mix(lit, SEA_SKY, 0.75 * f)
+            let crest = ((q[1] - lo) / span) as f32;
+            water::water(nn, shading.cam.towards_eye(q), crest, map.jacobian[k])
         })
         .collect();
     for tri in map.triangles() {
         p.triangle(tri.map(|k| map.position(k)), tri.map(|k| colours[k]));
-    }
-    // A faint grid over the water, about 24 lines a side, moving with the surface: it
-    // shows the swell where shading alone is flat, and the Gerstner waves' sideways motion.
-    let stride = |n: usize| (n / 24).max(1);
-    let (si, sk) = (stride(map.nx), stride(map.nz));
-    let glow = |c: Rgb| raster::mix(c, [0.85, 0.93, 1.0], 0.22);
-    for k in (0..map.nz).step_by(sk) {
-        for i in 0..map.nx - 1 {
-            let (a, b) = (k * map.nx + i, k * map.nx + i + 1);
-            p.line(map.position(a), map.position(b), glow(colours[a]), lw);
-        }
-    }
-    for i in (0..map.nx).step_by(si) {
-        for k in 0..map.nz - 1 {
-            let (a, b) = (k * map.nx + i, (k + 1) * map.nx + i);
-            p.line(map.position(a), map.position(b), glow(colours[a]), lw);
-        }
     }
 }
 
@@ -151,14 +121,25 @@ pub fn caption_lines(scene_name: &str, frame: &Frame<'_>, sim: &Simulation) -> V
     }
     if let (Some(map), Some(s)) = (frame.sea, sim.sea()) {
         let waves = s.waves.len();
-        lines.push(format!(
-            "{scene_name}  t = {:.3} s  {} wave{} on {}x{}",
-            frame.time,
-            waves,
-            if waves == 1 { "" } else { "s" },
-            map.nx,
-            map.nz,
-        ));
+        if let Some(sp) = &s.spectrum {
+            lines.push(format!(
+                "{scene_name}  t = {:.3} s  {} Hs {:.0} on {}x{}",
+                frame.time,
+                sp.spectrum.kind.name(),
+                4.0 * sp.m0.sqrt(),
+                sp.n[0],
+                sp.n[1],
+            ));
+        } else {
+            lines.push(format!(
+                "{scene_name}  t = {:.3} s  {} wave{} on {}x{}",
+                frame.time,
+                waves,
+                if waves == 1 { "" } else { "s" },
+                map.nx,
+                map.nz,
+            ));
+        }
         let (lo, hi) = height_range(map);
         let mut second = format!("height {:.1} .. {:.1}", lo, hi);
         if let Some(b) = &frame.ball {

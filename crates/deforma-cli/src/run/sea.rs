@@ -21,6 +21,16 @@ pub fn report(scene: &Scene, sim: &SeaSim) -> Report {
 }
 
 fn describe_waves(sim: &SeaSim) -> String {
+    if let Some(sp) = &sim.spectrum {
+        return format!(
+            "a {} spectrum sea ({}x{} FFT, tiling with period {} x {})",
+            sp.spectrum.kind.name(),
+            sp.n[0],
+            sp.n[1],
+            deforma::scene::num(sp.size[0]),
+            deforma::scene::num(sp.size[1])
+        );
+    }
     let mut parts = Vec::new();
     for kind in WaveKind::ALL {
         let n = sim.waves.iter().filter(|w| w.kind == kind).count();
@@ -61,6 +71,21 @@ fn sea_text(out: &mut String, scene: &Scene, sim: &SeaSim, s: &SeaSummary) {
         deforma::scene::num(sim.dt),
         s.time
     );
+    if let Some(sp) = &s.sea.spectrum {
+        let _ = writeln!(
+            out,
+            "spectrum: Hs = 4 sqrt(m0) = {:.2} (this draw: {:.2}), peak wavelength {:.1}, peak period {:.2} s; \
+             choppy sum of lambda k A = {:.2} ({}); the ball sums the strongest {} modes (leaving out {:.1e} of the variance)",
+            sp.significant_height,
+            sp.surface_height,
+            sp.peak_wavelength,
+            sp.peak_period,
+            sp.choppy_steepness,
+            if sp.choppy_steepness < 1.0 { "below 1: no folds" } else { "1 or more: the crests may fold, foam" },
+            sp.point_modes,
+            sp.point_dropped
+        );
+    }
     let k = s.sea.steepness_sum;
     let loops = if k < 1.0 {
         "below 1: the surface cannot loop"

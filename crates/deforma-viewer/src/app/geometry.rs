@@ -22,8 +22,13 @@ pub struct Geometry {
     /// Whether the spring instances are cleared (the surface is drawn instead).
     springs_cleared: bool,
     pins: Gm<InstancedMesh, PhysicalMaterial>,
-    /// The sea's surface, with the number of vertices it was built for.
-    sea: Option<(Gm<Mesh, PhysicalMaterial>, usize)>,
+    /// The sea's surface, with the number of vertices it was built for: unlit, its vertex
+    /// colours the water's look from the eye ([`draw::water_srgb`]).
+    sea: Option<(Gm<Mesh, ColorMaterial>, usize)>,
+    /// The sky dome drawn behind a sea, centred on the eye.
+    sky: Gm<Mesh, ColorMaterial>,
+    /// Where the camera is (the water's look depends on it).
+    eye: Vec3,
     /// The ball as the scene kind it was built for shows it (see [`ball_look`]), and whether
     /// it is drawn turned by the frame's rotation.
     ball: Option<(Gm<Mesh, PhysicalMaterial>, SceneKind, bool)>,
@@ -42,6 +47,18 @@ fn ball_look(kind: SceneKind) -> (CpuMesh, Srgba, f32, bool) {
         // A beach ball, striped so that its spin shows.
         SceneKind::Sea => (draw::beach_ball_mesh(), Srgba::WHITE, 0.5, true),
     }
+}
+
+fn unlit(ctx: &Context) -> ColorMaterial {
+    let mut m = ColorMaterial::new_opaque(
+        ctx,
+        &CpuMaterial {
+            albedo: Srgba::WHITE,
+            ..Default::default()
+        },
+    );
+    m.render_states.cull = Cull::None;
+    m
 }
 
 fn opaque(ctx: &Context, albedo: Srgba, roughness: f32) -> PhysicalMaterial {
@@ -73,6 +90,8 @@ impl Geometry {
                 opaque(ctx, draw::PIN_COLOUR, 0.5),
             ),
             sea: None,
+            sky: Gm::new(Mesh::new(ctx, &draw::sky_mesh()), unlit(ctx)),
+            eye: vec3(0.0, 1.0, 0.0),
             ball: None,
             ambient: AmbientLight::new(ctx, 0.35, Srgba::WHITE),
             sun: DirectionalLight::new(ctx, 2.2, Srgba::WHITE, vec3(-0.4, -0.8, -0.6)),
@@ -83,6 +102,15 @@ impl Geometry {
                 vec3(0.6, 0.2, 0.7),
             ),
         }
+    }
+
+    /// Where the camera is and its far plane: the water's colours are the view from there, and
+    /// the sky dome is centred there (at half the far plane).
+    pub fn set_eye(&mut self, eye: Vec3, far: f32) {
+        self.eye = eye;
+        self.sky
+            .geometry
+            .set_transformation(Mat4::from_translation(eye) * Mat4::from_scale(0.5 * far));
     }
 
     /// Whether the net is drawn as a surface now.
@@ -179,13 +207,13 @@ impl Geometry {
                         b.fill(&draw::sea_normals(map));
                     }
                     if let Some(b) = g.colors_mut() {
-                        b.fill(&draw::sea_colours(map, lo, hi));
+                        b.fill(&draw::water_colours(map, lo, hi, self.eye));
                     }
                 }
             }
             _ => {
-                let mesh = Mesh::new(&self.ctx, &draw::sea_mesh(map, lo, hi));
-                self.sea = Some((Gm::new(mesh, opaque(&self.ctx, Srgba::WHITE, 0.35)), n));
+                let mesh = Mesh::new(&self.ctx, &draw::sea_mesh(map, lo, hi, self.eye));
+                self.sea = Some((Gm::new(mesh, unlit(&self.ctx)), n));
             }
         }
     }
@@ -193,6 +221,11 @@ impl Geometry {
     /// Draws what `frame` has (the net, the sea, the ball) as last refreshed.
     pub fn render(&self, screen: &RenderTarget, camera: &Camera, frame: &Frame) {
         let lights: [&dyn Light; 3] = [&self.ambient, &self.sun, &self.fill];
+        if frame.sea.is_some() {
+            // The sky behind everything: drawn first, then forgotten by the depth test.
+            screen.render(camera, &self.sky, &[]);
+            screen.clear(ClearState::depth(1.0));
+        }
         if frame.net.is_some() {
             match &self.surface {
                 Some((gm, _)) => screen.render(camera, gm, &lights),

@@ -87,6 +87,8 @@ impl App {
             hands: crate::hands::Hands::default(),
         };
         app.figures.observe(&app.sim);
+        app.geometry
+            .set_eye(app.camera.position(), app.camera.z_far());
         app.geometry.refresh(&app.sim, app.panel.net_style);
         app
     }
@@ -398,6 +400,8 @@ pub fn run(opts: Options) -> Result<(), String> {
         }
         // 4. Draw.
         let t_geo = crate::clock::now_ms();
+        app.geometry
+            .set_eye(app.camera.position(), app.camera.z_far());
         app.geometry.refresh(&app.sim, app.panel.net_style);
         let geometry_ms = crate::clock::now_ms() - t_geo;
         let screen = input.screen();

@@ -1,7 +1,7 @@
 //! The sea scene's section of the panel: the map, the preset, the wave list, the beach ball.
 
 use deforma::scene::{BallMode, Scene};
-use deforma::waves::{Preset, SeaConfig, WaveKind, WaveSpec};
+use deforma::waves::{Preset, SeaConfig, SpectrumKind, WaveKind, WaveSpec};
 use three_d::egui;
 
 use super::widgets::{combo, drag, pair_row, slider, vec3_row, ON_RESET};
@@ -44,6 +44,112 @@ fn fit_wave_kind(w: &mut WaveSpec) {
             w.steepness = w.steepness.or(Some(0.5));
         }
     }
+}
+
+fn spectrum_name(k: Option<SpectrumKind>) -> &'static str {
+    k.map_or("none", SpectrumKind::name)
+}
+
+/// The spectrum sea's keys (`sea.spectrum` and the wind, fetch, depth, choppiness, spreading
+/// and seed), all applied on reset. Choosing a spectrum clears the preset and the list (a
+/// scene has one or the other). Returns whether anything changed.
+fn spectrum_keys(ui: &mut egui::Ui, sea: &mut SeaConfig) -> bool {
+    let mut ch = false;
+    egui::CollapsingHeader::new("Spectrum")
+        .default_open(true)
+        .show(ui, |ui| {
+            let mut kind = sea.spectrum;
+            let all = [
+                None,
+                Some(SpectrumKind::Jonswap),
+                Some(SpectrumKind::PiersonMoskowitz),
+                Some(SpectrumKind::Phillips),
+            ];
+            if combo(ui, "spectrum", &mut kind, &all, spectrum_name, true) {
+                sea.spectrum = kind;
+                if kind.is_some() {
+                    sea.preset = None;
+                    sea.waves.clear();
+                    sea.count = None;
+                    sea.kind = None;
+                    sea.steepness = None;
+                    sea.direction = None;
+                    sea.spread = None;
+                } else {
+                    sea.wind_speed = None;
+                    sea.wind_direction = None;
+                    sea.fetch = None;
+                    sea.depth = None;
+                    sea.choppiness = None;
+                    sea.spread = None;
+                }
+                ch = true;
+            }
+            let Some(kind) = sea.spectrum else { return };
+            let p = sea.spectrum_params();
+            let mut u = p.wind_speed;
+            if slider(
+                ui,
+                "wind speed (units/s)",
+                &mut u,
+                100.0..=3000.0,
+                true,
+                true,
+            ) {
+                sea.wind_speed = Some(u);
+                ch = true;
+            }
+            let mut d = p.wind_direction;
+            if pair_row(
+                ui,
+                &format!("wind direction [x, z]{ON_RESET}"),
+                &mut d,
+                0.01,
+            ) {
+                sea.wind_direction = Some(d);
+                ch = true;
+            }
+            if kind == SpectrumKind::Jonswap {
+                let mut x = p.fetch;
+                if slider(ui, "fetch (units)", &mut x, 1e4..=1e8, true, true) {
+                    sea.fetch = Some(x);
+                    ch = true;
+                }
+            }
+            let mut deep = p.depth.is_none();
+            if ui
+                .checkbox(&mut deep, format!("deep water{ON_RESET}"))
+                .changed()
+            {
+                sea.depth = if deep { None } else { Some(500.0) };
+                ch = true;
+            }
+            if let Some(mut h) = p.depth {
+                if slider(ui, "depth (units)", &mut h, 10.0..=1e5, true, true) {
+                    sea.depth = Some(h);
+                    ch = true;
+                }
+            }
+            let mut lam = p.choppiness;
+            if slider(ui, "choppiness", &mut lam, 0.0..=2.0, false, true) {
+                sea.choppiness = Some(lam);
+                ch = true;
+            }
+            let mut sp = p.spread;
+            if slider(ui, "spread s (cos^2s)", &mut sp, 0.0..=100.0, false, true) {
+                sea.spread = Some(sp);
+                ch = true;
+            }
+            let mut seed = p.seed;
+            ui.horizontal(|ui| {
+                if ui.add(egui::DragValue::new(&mut seed)).changed() {
+                    sea.seed = Some(seed);
+                    ch = true;
+                }
+                ui.label(format!("seed{ON_RESET}"));
+            });
+        });
+    ch
 }
 
 /// The label of the preset's wave count (`sea.count`).
@@ -95,9 +201,16 @@ pub fn sea_keys(ui: &mut egui::Ui, s: &mut Scene) -> bool {
                 ui.label(format!("resolution [nx, nz]{ON_RESET}"));
             });
         });
+    ch |= spectrum_keys(ui, &mut sea);
+    // A spectrum sea draws its own waves: no preset, no list.
+    let spectral = sea.spectrum.is_some();
     egui::CollapsingHeader::new("Preset")
         .default_open(true)
         .show(ui, |ui| {
+            if spectral {
+                ui.label("(a spectrum sea has no preset)");
+                return;
+            }
             let before = sea.preset;
             egui::ComboBox::from_label("preset")
                 .selected_text(sea.preset.map(Preset::name).unwrap_or("none"))
@@ -163,6 +276,10 @@ pub fn sea_keys(ui: &mut egui::Ui, s: &mut Scene) -> bool {
         .id_salt("waves")
         .default_open(true)
         .show(ui, |ui| {
+            if spectral {
+                ui.label("(a spectrum sea draws its own waves)");
+                return;
+            }
             let mut remove = None;
             for (i, w) in sea.waves.iter_mut().enumerate() {
                 ui.push_id(i, |ui| {
