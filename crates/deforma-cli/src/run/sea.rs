@@ -92,11 +92,19 @@ fn sea_text(out: &mut String, scene: &Scene, sim: &SeaSim, s: &SeaSummary) {
     } else {
         "1 or more: the surface may fold over itself"
     };
-    let _ = writeln!(
-        out,
-        "surface: heights {:.2} .. {:.2} over the run; sum of Q A W = {k:.3} ({loops})",
-        s.sea.height_min, s.sea.height_max
-    );
+    if s.sea.spectrum.is_some() {
+        let _ = writeln!(
+            out,
+            "surface: heights {:.2} .. {:.2} over the run",
+            s.sea.height_min, s.sea.height_max
+        );
+    } else {
+        let _ = writeln!(
+            out,
+            "surface: heights {:.2} .. {:.2} over the run; sum of Q A W = {k:.3} ({loops})",
+            s.sea.height_min, s.sea.height_max
+        );
+    }
     for (i, w) in s.sea.waves.iter().enumerate().take(16) {
         let dir = match (w.direction, w.epicentre) {
             (Some(d), _) => format!("direction [{:.3}, {:.3}]", d[0], d[1]),

@@ -87,6 +87,10 @@ pub fn keys() -> Vec<KeyDoc> {
     // The preset's keys are absent by default; what holds then is the preset's parameters
     // with their defaults filled in (`SeaConfig::preset_params`).
     let preset = section(toml::Value::try_from(SeaConfig::default().preset_params()));
+    // Likewise a spectrum sea's keys (`SeaConfig::spectrum_params`).
+    let spectrum = section(toml::Value::try_from(
+        SeaConfig::default().spectrum_params(),
+    ));
     all()
         .map(|(key, about)| {
             let default = match key {
@@ -103,9 +107,12 @@ pub fn keys() -> Vec<KeyDoc> {
                     num(DEFAULT_DENSITY_RATIO)
                 )),
                 "ball.drag" => Some(num(DEFAULT_DRAG)),
-                "sea.preset" | "sea.waves" => None,
+                "sea.preset" | "sea.waves" | "sea.spectrum" => None,
                 k if k.starts_with("sea.") && preset.contains_key(&k[4..]) => {
                     preset.get(&k[4..]).map(show)
+                }
+                k if k.starts_with("sea.") && spectrum.contains_key(&k[4..]) => {
+                    spectrum.get(&k[4..]).map(show)
                 }
                 _ => {
                     let (sec, field) = key.split_once('.').unwrap_or(("", key));

@@ -813,7 +813,7 @@ pub const SEA_KEYS: &[(&str, &str)] = &[
     ("sea.kind", "preset: kind of the waves drawn: directional | radial | gerstner"),
     ("sea.steepness", "preset: total Gerstner steepness S in [0, 1], Q_i = min(1, S / (N A_i W_i)); gerstner only"),
     ("sea.direction", "preset: mean wave direction D [x, z]; crests travel towards -D"),
-    ("sea.spread", "preset: half-angle of the cone of directions, degrees in [0, 180]; spectrum: the exponent s of the spreading cos^2s(dtheta/2), in [0, 1000] (default 10)"),
+    ("sea.spread", "preset: half-angle of the cone of directions, degrees in [0, 180]; spectrum: the exponent s of the spreading cos^2s(dtheta/2), in [0, 1000], 10 when not given (the default below is the preset's)"),
     ("sea.spectrum", "jonswap | pierson-moskowitz | phillips: a spectrum sea summed by FFTs over the periodic sea.size, sea.resolution samples a side (absent: sea.waves and sea.preset)"),
     ("sea.wind_speed", "spectrum: wind speed, units/s (1000 = 10 m/s in centimetres)"),
     ("sea.wind_direction", "spectrum: direction [x, z] the wind blows towards; the waves travel along it"),
