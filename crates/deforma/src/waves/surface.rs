@@ -47,6 +47,27 @@ impl Surface for [Wave] {
     }
 }
 
+impl<const N: usize> Surface for [Wave; N] {
+    fn displacement(&self, x: f64, z: f64, t: f64) -> [f64; 3] {
+        self[..].displacement(x, z, t)
+    }
+    fn velocity(&self, x: f64, z: f64, t: f64) -> [f64; 3] {
+        self[..].velocity(x, z, t)
+    }
+    fn partials(&self, x: f64, z: f64, t: f64) -> ([f64; 3], [f64; 3]) {
+        self[..].partials(x, z, t)
+    }
+    fn amplitude_sum(&self) -> f64 {
+        self[..].amplitude_sum()
+    }
+    fn reach(&self) -> f64 {
+        self[..].reach()
+    }
+    fn has_horizontal(&self) -> bool {
+        self[..].has_horizontal()
+    }
+}
+
 impl Surface for Vec<Wave> {
     fn displacement(&self, x: f64, z: f64, t: f64) -> [f64; 3] {
         self[..].displacement(x, z, t)
