@@ -620,7 +620,7 @@ impl SeaConfig {
     pub fn validate_in(&self, gravity: [f64; 3]) -> Result<(), SceneError> {
         self.validate()?;
         if self.spectrum.is_some()
-            && (gravity[0] != 0.0 || gravity[2] != 0.0 || !(gravity[1] < 0.0))
+            && (gravity[0] != 0.0 || gravity[2] != 0.0 || gravity[1].is_nan() || gravity[1] >= 0.0)
         {
             return Err(SceneError::invalid(
                 "gravity",
