@@ -547,6 +547,39 @@ mod tests {
     }
 
     #[test]
+    fn water_reflects_the_sky_at_grazing_views_and_foams_where_it_folds() {
+        let up = vec3(0.0, 1.0, 0.0);
+        let above = water::shade(up, up, 0.0, 1.0);
+        let grazing = water::shade(up, vec3(0.0, 0.02, 1.0).normalize(), 0.0, 1.0);
+        assert!(above[2] < 0.25, "{above:?}");
+        assert!(grazing[0] > 0.6 && grazing[2] > 0.7, "{grazing:?}");
+        assert_eq!(water::foam(1.0), 0.0);
+        assert_eq!(water::foam(-1.0), 1.0);
+        let folded = water::shade(up, up, 0.5, 0.0);
+        assert!(folded[0] > 0.5, "{folded:?}");
+    }
+
+    #[test]
+    fn a_spectrum_seas_map_is_coloured_per_vertex_and_the_sky_dome_per_vertex() {
+        let scene = deforma::scene::Scene::from_toml(
+            "gravity = [0.0, -981.0, 0.0]\n[sea]\nresolution = [16, 16]\nspectrum = \"jonswap\"\n",
+        )
+        .unwrap();
+        let sea = deforma::sea::SeaSim::new(&scene).unwrap();
+        let c = water_srgb(
+            &sea.map,
+            sea.height_min,
+            sea.height_max,
+            vec3(0.0, 500.0, 2000.0),
+        );
+        assert_eq!(c.len(), 17 * 17, "the closed tile's points");
+        assert!(c.iter().all(|p| p.b > p.r), "water is blue");
+        let sky = sky_mesh();
+        let n = sky.positions.len();
+        assert_eq!(sky.colors.as_ref().unwrap().len(), n);
+    }
+
+    #[test]
     fn the_beach_balls_stripes_have_smooth_edges() {
         let m = beach_ball_mesh();
         let p = m.positions.to_f32();
