@@ -240,10 +240,10 @@ pub fn sea_normals(map: &deforma::waves::HeightMap) -> Vec<Vec3> {
 }
 
 /// The viewer's look of water, the same model as the CLI's renders
-/// (`crates/deforma-cli/src/render/water.rs`): the sky ([`sky`]) reflected by Schlick's
+/// (`crates/deforma-cli/src/render/water.rs`): the sky ([`water::sky`]) reflected by Schlick's
 /// Fresnel term (water's F₀ = 0.02) over the water's own deep colour, the sun's highlight
 /// (the sun's disc in the reflected sky), and foam where the map's Jacobian
-/// det ∂(x, z)/∂(x₀, z₀) falls below [`FOAM_START`]. Colours are linear RGB.
+/// det ∂(x, z)/∂(x₀, z₀) falls below [`water::FOAM_START`]. Colours are sRGB values in 0..1.
 pub mod water {
     use three_d::{vec3, InnerSpace, Vec3};
 

@@ -11,7 +11,7 @@
 //! ĥ(k, t) = h₀(k) e^{−iωt} + conj(h₀(−k)) e^{iωt},  ω = ω(|k|) (exactly, for any t),
 //!
 //! so ĥ(−k) = conj ĥ(k) and the field is real: η(x) = Σ ĥ e^{ik·x} =
-//! Σ_k 2|h₀(k)| cos(k·x − ωt + arg h₀(k)), each k a wave travelling along k̂. E[η²] = Σ F(k) Δkx Δkz = m₀. The choppy
+//! Σ_k 2|h₀(k)| cos(k·x − ωt + arg h₀(k)), each k a wave travelling along k̂. E\[η²\] = Σ F(k) Δkx Δkz = m₀. The choppy
 //! displacement is D = Σ i λ k̂ ĥ e^{ik·x} (λ = `sea.choppiness`; each mode's
 //! −λ k̂ A sin θ, Gerstner's), the slopes Σ i k ĥ e^{ik·x}, and the horizontal Jacobian's
 //! entries Σ −λ kᵢ kⱼ / k ĥ e^{ik·x}. The mode at k = 0 and the Nyquist modes (m = −N / 2,

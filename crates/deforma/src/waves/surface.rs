@@ -170,7 +170,7 @@ pub struct RestPoint {
 /// error of the residual itself), or after
 /// [`MAX_ITERATIONS`] iterations.
 ///
-/// When it converges: let K = Σ Q_i A_i W_i ([`steepness_sum`]). Each wave's ∂h/∂p is
+/// When it converges: let K = Σ Q_i A_i W_i ([`super::wave::steepness_sum`]). Each wave's ∂h/∂p is
 /// −Q A W sin θ D̂ D̂ᵀ, of norm at most Q A W, so h is K-Lipschitz. If K < 1 the map
 /// p ↦ (x, z) − h(p) is a contraction: the rest point exists, is unique, and the fixed-point
 /// iteration alone converges from any start at rate K, while the Jacobian's eigenvalues stay

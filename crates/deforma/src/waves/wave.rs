@@ -294,7 +294,7 @@ pub fn sum_velocity(waves: &[Wave], x: f64, z: f64, t: f64) -> [f64; 3] {
 
 /// K = Σ Q_i A_i W_i over the Gerstner waves: a bound on the slope of the horizontal
 /// displacement. The displaced surface cannot loop over itself while K < 1 (see
-/// [`find_rest_point`]).
+/// [`crate::waves::find_rest_point`]).
 pub fn steepness_sum(waves: &[Wave]) -> f64 {
     // (+ 0.0: an empty sum of floats is −0.0)
     waves
