@@ -123,7 +123,8 @@ impl OutputArgs {
 
     /// The camera of the pictures (and of the glTF's camera node).
     pub fn orbit(&self, scene: &Scene) -> Orbit {
-        self.camera.unwrap_or_else(|| render::default_orbit(scene))
+        self.camera
+            .unwrap_or_else(|| render::default_orbit(scene, self.aspect()))
     }
 
     /// How --export gltf draws the net.

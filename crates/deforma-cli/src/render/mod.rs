@@ -71,21 +71,9 @@ pub fn parse_size(s: &str) -> Result<(usize, usize), String> {
 }
 
 /// The camera used when `--camera` is not given.
-pub fn default_orbit(scene: &Scene) -> Orbit {
+pub fn default_orbit(scene: &Scene, aspect: f64) -> Orbit {
     match scene.kind() {
-        SceneKind::Goal => {
-            // Far enough that the net's width and the ball's run fit with room to spare.
-            let net = scene.net_or_default();
-            let w = (net.nodes[0].max(2) - 1) as f64 * net.spacing[0];
-            let h = (net.nodes[1].max(2) - 1) as f64 * net.spacing[1];
-            let d = scene.ball_or_default().distance.abs();
-            Orbit {
-                azimuth: 35.0,
-                elevation: 18.0,
-                distance: 1.1 * w.max(1.6 * h).max(2.0 * d),
-                target: [0.0; 3],
-            }
-        }
+        SceneKind::Goal => goal_orbit(scene, aspect),
         SceneKind::Sea => {
             // 0.6 of the sea's size away, but near enough that the ball stays a ball (at most
             // 36 radii, where it is about 27 pixels across in a 360-row picture): its start is
@@ -107,6 +95,67 @@ pub fn default_orbit(scene: &Scene) -> Orbit {
             }
         }
     }
+}
+
+/// A goal net's camera azimuth, degrees around +y from +z: behind the goal (the side away
+/// from the ball coming along −z), to its right, as the viewer starts.
+pub const GOAL_AZIMUTH: f64 = 150.0;
+/// A goal net's camera elevation, degrees above the net's centre.
+pub const GOAL_ELEVATION: f64 = 20.0;
+
+/// A goal net's camera for pictures of `aspect` = width / height: from behind the goal (the
+/// net between the camera and the ball, so the ball never hides the springs' load colours or
+/// the first tears; `ball.distance` > 0 puts the ball on the +z side), at the nearest distance
+/// where the net at rest and the ball's start fit with an 8 % margin. The viewer's rule
+/// (`crates/deforma-viewer/src/camera.rs`).
+fn goal_orbit(scene: &Scene, aspect: f64) -> Orbit {
+    let n = scene.net_or_default();
+    let hx = (n.nodes[0].max(2) - 1) as f64 * n.spacing[0] * 0.5;
+    let hy = (n.nodes[1].max(2) - 1) as f64 * n.spacing[1] * 0.5;
+    let b = scene.ball_or_default();
+    let (r, d) = (b.radius, b.distance);
+    let mut points = vec![
+        [-hx, -hy, 0.0],
+        [hx, -hy, 0.0],
+        [-hx, hy, 0.0],
+        [hx, hy, 0.0],
+    ];
+    for s in [[r, 0.0], [-r, 0.0], [0.0, r], [0.0, -r]] {
+        points.push([s[0], s[1], d]);
+    }
+    let mut o = Orbit {
+        azimuth: GOAL_AZIMUTH,
+        elevation: GOAL_ELEVATION,
+        distance: 0.0,
+        target: [0.0; 3],
+    };
+    let (h, margin) = (360usize, 0.08);
+    let w = ((h as f64 * aspect).round() as usize).max(1);
+    let fits = |o: &Orbit| {
+        let cam = camera::Camera::new(o, w, h);
+        points.iter().all(|&p| {
+            cam.project(p).is_some_and(|q| {
+                (q.x - 0.5 * w as f64).abs() <= (1.0 - margin) * 0.5 * w as f64
+                    && (q.y - 0.5 * h as f64).abs() <= (1.0 - margin) * 0.5 * h as f64
+            })
+        })
+    };
+    let extent = points
+        .iter()
+        .map(|p| (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt())
+        .fold(1.0, f64::max);
+    // The framing distance by bisection: near enough to fill the view, far enough to fit.
+    let (mut lo, mut hi) = (extent * 1.05, extent * 50.0);
+    for _ in 0..50 {
+        o.distance = 0.5 * (lo + hi);
+        if fits(&o) {
+            hi = o.distance;
+        } else {
+            lo = o.distance;
+        }
+    }
+    o.distance = hi;
+    o
 }
 
 /// The size of a sea scene's height map.
@@ -343,6 +392,48 @@ mod tests {
         assert_eq!(parse_size("640x360"), Ok((640, 360)));
         for s in ["640", "0x10", "10x5000", "axb", "640x"] {
             assert!(parse_size(s).is_err(), "{s}");
+        }
+    }
+}
+
+#[cfg(test)]
+mod camera_tests {
+    use super::*;
+
+    #[test]
+    fn the_default_goal_camera_shows_the_impact_through_the_net() {
+        // From behind the goal, the net stands between the eye and the ball's start (so the
+        // ball does not hide the load colours and the first tears), and the whole net at rest
+        // and the ball's start are in the picture, at 16:9 and at 4:3.
+        let scene = Scene::builtin("goal").unwrap();
+        for aspect in [16.0 / 9.0, 4.0 / 3.0] {
+            let o = default_orbit(&scene, aspect);
+            let eye = o.eye();
+            let d = scene.ball_or_default().distance;
+            assert!(eye[2] < 0.0 && d > 0.0, "the eye behind the net: {eye:?}");
+            let (w, h) = (((360.0 * aspect) as usize), 360);
+            let cam = camera::Camera::new(&o, w, h);
+            let n = scene.net_or_default();
+            let (hx, hy) = (
+                (n.nodes[0] - 1) as f64 * n.spacing[0] / 2.0,
+                (n.nodes[1] - 1) as f64 * n.spacing[1] / 2.0,
+            );
+            for p in [
+                [-hx, -hy, 0.0],
+                [hx, hy, 0.0],
+                [hx, -hy, 0.0],
+                [0.0, 0.0, d],
+            ] {
+                let q = cam.project(p).expect("in front of the camera");
+                assert!(
+                    q.x > 0.0 && q.x < w as f64 && q.y > 0.0 && q.y < h as f64,
+                    "{p:?}"
+                );
+            }
+            // Near enough to fill the picture: the net spans over half its width.
+            let l = cam.project([-hx, 0.0, 0.0]).unwrap().x;
+            let r = cam.project([hx, 0.0, 0.0]).unwrap().x;
+            assert!((r - l).abs() > 0.5 * w as f64, "{l} .. {r} of {w}");
         }
     }
 }
