@@ -139,3 +139,50 @@ fn the_ball_floats_where_the_simulation_says() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_rough_seas_default_view_keeps_the_ball_in_sight_and_readable() {
+    // Without --camera a sea's pictures start on the ball and follow it, looking along the
+    // crests from 40° above at 20 radii: at 640x360 the ball is about 50 pixels across at the
+    // picture's centre in every frame, crest or trough (it once hid behind a crest at t = 0 and
+    // shrank to 12 pixels later).
+    let dir = common::temp_path("sea-default-view");
+    let out = common::command()
+        .args([
+            "run",
+            "rough-sea",
+            "--duration",
+            "4",
+            "--fps",
+            "1",
+            "--render",
+            "png",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for k in 0..=4 {
+        let (w, h, px) = load_png(&dir.join(format!("render/frame_{k:05}.png")));
+        // Ball pixels (its segments: red, yellow, orange, green, purple, or its white caps),
+        // unlike the water (blue over red): counted in a box of 120 pixels at the centre.
+        let mut ball = 0;
+        for y in h / 2 - 60..h / 2 + 60 {
+            for x in w / 2 - 60..w / 2 + 60 {
+                let i = 3 * (y * w + x);
+                let c = [px[i], px[i + 1], px[i + 2]];
+                if !sea_like(c) && (c[0] > 120 || c[1] > 150) {
+                    ball += 1;
+                }
+            }
+        }
+        // A 50-pixel disc is about 1 960 pixels; half of it facing away or shaded still counts.
+        assert!(ball > 600, "frame {k}: {ball} ball pixels at the centre");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

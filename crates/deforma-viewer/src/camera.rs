@@ -1,4 +1,6 @@
-//! The cameras the viewer starts with (and `c` goes back to), chosen to show what happens:
+//! The cameras the viewer starts with (and `c` goes back to), chosen to show what happens (the
+//! rules and their angles are the library's, [`deforma::view`], which the CLI's pictures use
+//! too; the framing is done here with three-d's camera):
 //!
 //! - a goal net is seen from behind the goal, to one side and above, so that the net is
 //!   always between the camera and the ball: the ball never hides the springs' load colours
@@ -11,7 +13,7 @@
 //! Pure maths (three-d's camera needs no GL context), so it is tested alone.
 
 use deforma::scene::{Scene, SceneKind};
-use deforma::waves::{Wave, WaveKind};
+use deforma::waves::Wave;
 use deforma::Simulation;
 use three_d::{degrees, vec3, Camera, InnerSpace, Vec3, Viewport};
 
@@ -20,13 +22,13 @@ pub const FOV_DEG: f32 = 40.0;
 
 /// A goal net's camera azimuth, degrees around +y from +z (the side the ball comes from):
 /// behind the goal, to its right.
-pub const GOAL_AZIMUTH: f32 = 150.0;
+pub const GOAL_AZIMUTH: f32 = deforma::view::GOAL_AZIMUTH as f32;
 /// A goal net's camera elevation, degrees above the net's centre.
-pub const GOAL_ELEVATION: f32 = 20.0;
+pub const GOAL_ELEVATION: f32 = deforma::view::GOAL_ELEVATION as f32;
 /// A sea's camera elevation, degrees above the ball.
-pub const SEA_ELEVATION: f32 = 40.0;
+pub const SEA_ELEVATION: f32 = deforma::view::SEA_ELEVATION as f32;
 /// A sea's camera distance, in beach-ball radii.
-pub const SEA_DISTANCE_RADII: f32 = 20.0;
+pub const SEA_DISTANCE_RADII: f32 = deforma::view::SEA_DISTANCE_RADII as f32;
 /// The narrowest scene view (width over height) the goal net is framed for: the scene part of
 /// a 640 × 360 window beside the panel's default width.
 pub const MIN_ASPECT: f32 = 1.15;
@@ -66,9 +68,9 @@ pub fn camera(viewport: Viewport, pos: Vec3, target: Vec3, far: f32) -> Camera {
 }
 
 /// A spectrum sea's view: its elevation, degrees.
-pub const SPECTRUM_ELEVATION: f32 = 18.0;
+pub const SPECTRUM_ELEVATION: f32 = deforma::view::SPECTRUM_ELEVATION as f32;
 /// A spectrum sea's view: its distance over a report sea's.
-pub const SPECTRUM_DISTANCE_FACTOR: f32 = 2.5;
+pub const SPECTRUM_DISTANCE_FACTOR: f32 = deforma::view::SPECTRUM_DISTANCE_FACTOR as f32;
 
 /// Where the camera starts for a scene and its simulation: eye, target, far plane.
 pub fn home(scene: &Scene, sim: &Simulation) -> (Vec3, Vec3, f32) {
@@ -154,32 +156,10 @@ pub fn goal_orbit(scene: &Scene) -> Orbit {
     o
 }
 
-/// The waves' mean direction of travel near `at` (x, z): the amplitude-weighted sum of the
-/// plane waves' directions and of the radial waves' directions from their epicentres. `None`
-/// when they cancel out.
+/// The waves' mean direction of travel near `at` (x, z): the library's rule
+/// ([`deforma::view::mean_wave_direction`]).
 pub fn mean_wave_direction(waves: &[Wave], at: [f64; 2]) -> Option<[f64; 2]> {
-    let mut sum = [0.0f64; 2];
-    for w in waves {
-        let d = if w.kind == WaveKind::Radial {
-            let (dx, dz) = (at[0] - w.epicentre[0], at[1] - w.epicentre[1]);
-            let l = dx.hypot(dz);
-            if l == 0.0 {
-                continue;
-            }
-            [dx / l, dz / l]
-        } else {
-            w.unit_direction()
-        };
-        // Directions and their opposites describe the same crests: add them head to tail.
-        let a = w.amplitude.abs();
-        if d[0] * sum[0] + d[1] * sum[1] < 0.0 {
-            sum = [sum[0] - a * d[0], sum[1] - a * d[1]];
-        } else {
-            sum = [sum[0] + a * d[0], sum[1] + a * d[1]];
-        }
-    }
-    let l = sum[0].hypot(sum[1]);
-    (l > 0.0 && l.is_finite()).then(|| [sum[0] / l, sum[1] / l])
+    deforma::view::mean_wave_direction(waves, at)
 }
 
 /// A sea's camera: looking along the crests (perpendicular to [`mean_wave_direction`], from
@@ -187,14 +167,7 @@ pub fn mean_wave_direction(waves: &[Wave], at: [f64; 2]) -> Option<[f64; 2]> {
 /// with no ball, at the map's centre from further away.
 pub fn sea_orbit(size: [f64; 2], waves: &[Wave], ball: Option<([f64; 3], f64)>) -> Orbit {
     let at = ball.map_or([0.0; 2], |(c, _)| [c[0], c[2]]);
-    let azimuth = match mean_wave_direction(waves, at) {
-        Some([dx, dz]) => {
-            // The crests run along (-dz, dx); of its two senses, the one towards +z.
-            let (cx, cz) = if dx >= 0.0 { (-dz, dx) } else { (dz, -dx) };
-            (cx as f32).atan2(cz as f32).to_degrees()
-        }
-        None => 30.0,
-    };
+    let azimuth = deforma::view::along_crests(waves, at) as f32;
     match ball {
         Some((c, r)) => Orbit {
             azimuth,

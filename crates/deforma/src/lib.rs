@@ -40,6 +40,7 @@ pub mod sea;
 pub mod sim;
 pub mod study;
 pub mod term;
+pub mod view;
 pub mod waves;
 
 pub use error::{SceneError, SimError};

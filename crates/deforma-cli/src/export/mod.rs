@@ -183,6 +183,9 @@ pub fn outputs(
             size: args.size,
             orbit: args.orbit(scene),
             fps,
+            // A sea's default view starts on the ball and keeps it in view; a given camera
+            // (and a goal net's) stays put.
+            follow_ball: args.camera.is_none() && scene.kind() == deforma::scene::SceneKind::Sea,
         };
         outputs.push(Box::new(FrameSink::new(opts, scene, out)?));
     }

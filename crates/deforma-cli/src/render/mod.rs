@@ -74,34 +74,30 @@ pub fn parse_size(s: &str) -> Result<(usize, usize), String> {
 pub fn default_orbit(scene: &Scene, aspect: f64) -> Orbit {
     match scene.kind() {
         SceneKind::Goal => goal_orbit(scene, aspect),
-        SceneKind::Sea => {
-            // 0.6 of the sea's size away, but near enough that the ball stays a ball (at most
-            // 36 radii, where it is about 27 pixels across in a 360-row picture): its start is
-            // the target.
-            let size = sea_size(scene);
-            let mut distance = 0.6 * size[0].max(size[1]);
-            let mut target = [0.0; 3];
-            if let Some(b) = &scene.ball {
-                distance = distance.min(36.0 * b.radius);
-                target = [b.position[0], 0.0, b.position[2]];
+        SceneKind::Sea => match deforma::sea::SeaSim::new(scene) {
+            // The viewer's rule: along the crests at the ball, 40° above it, 20 radii away
+            // (a spectrum sea lower and farther); the pictures then follow the ball.
+            Ok(sim) => {
+                let o = deforma::view::sea_orbit(&sim);
+                Orbit {
+                    azimuth: o.azimuth,
+                    elevation: o.elevation,
+                    distance: o.distance,
+                    target: o.target,
+                }
             }
-            Orbit {
+            // A scene the run will refuse anyway: any view.
+            Err(_) => Orbit {
                 azimuth: 30.0,
-                // Low enough that the horizon and the sky's reflection show, high enough that
-                // crests seldom hide the ball, even on a rough sea.
                 elevation: 30.0,
-                distance,
-                target,
-            }
-        }
+                distance: 0.6 * sea_size(scene)[0].max(sea_size(scene)[1]),
+                target: [0.0; 3],
+            },
+        },
     }
 }
 
-/// A goal net's camera azimuth, degrees around +y from +z: behind the goal (the side away
-/// from the ball coming along −z), to its right, as the viewer starts.
-pub const GOAL_AZIMUTH: f64 = 150.0;
-/// A goal net's camera elevation, degrees above the net's centre.
-pub const GOAL_ELEVATION: f64 = 20.0;
+use deforma::view::{GOAL_AZIMUTH, GOAL_ELEVATION};
 
 /// A goal net's camera for pictures of `aspect` = width / height: from behind the goal (the
 /// net between the camera and the ball, so the ball never hides the springs' load colours or
@@ -179,6 +175,9 @@ pub struct RenderOptions {
     pub orbit: Orbit,
     /// Output frames per second of the run.
     pub fps: f64,
+    /// Whether the camera's target follows the ball from frame to frame (a sea's default view,
+    /// which starts on the ball).
+    pub follow_ball: bool,
 }
 
 enum Encoder {
@@ -272,6 +271,14 @@ impl FrameSink {
 
     /// The picture of `frame`, with `caption_lines` in its top-left corner.
     pub fn draw(&mut self, frame: &Frame<'_>, caption_lines: &[String]) -> Image {
+        if let (true, Some(b)) = (self.opts.follow_ball, &frame.ball) {
+            let orbit = Orbit {
+                target: b.centre,
+                ..self.opts.orbit
+            };
+            let (cw, ch) = (self.opts.size.0 * self.ss, self.opts.size.1 * self.ss);
+            self.painter.cam = Camera::new(&orbit, cw, ch);
+        }
         let lw = self.line_width();
         scene::draw(&mut self.painter, frame, lw);
         let mut img = self.painter.canvas.downsample(self.ss);
