@@ -48,6 +48,10 @@ pub struct BallConfig {
     /// velocity relative to the water; at rest afloat, the damping rate). Default 8.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub drag: Option<f64>,
+    /// Goal scene: the ball is held where it starts (gravity and the net do not move it: a
+    /// ball resting on something, for a net dropped over it). Default false.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub fixed: bool,
 }
 
 impl Default for BallConfig {
@@ -62,6 +66,7 @@ impl Default for BallConfig {
             position: [0.0, 0.0, 0.0],
             water_density: 0.001,
             drag: None,
+            fixed: false,
         }
     }
 }
@@ -159,5 +164,6 @@ pub const KEYS: &[(&str, &str)] = &[
     ("ball.density", "sea: ball density, mass per cubic unit, instead of mass"),
     ("ball.position", "sea: initial centre [x, y, z], units; kinematic uses x, z only"),
     ("ball.water_density", "sea: water density, mass per cubic unit"),
+    ("ball.fixed", "goal: the ball is held where it starts (true | false)"),
     ("ball.drag", "sea, buoyant: water drag rate, 1/s: force -drag * displaced water mass * relative velocity"),
 ];

@@ -23,8 +23,10 @@
 //! all: every integrator path then sees it (`crates/deforma/tests/force_list.rs` checks a term
 //! through all four).
 
+use crate::collide::SelfCollision;
 use crate::contact::Contact;
 pub use crate::term::{ForceTerm, PointBlocks, Row};
+use crate::wind::Wind;
 use crate::Vec3s;
 
 /// Uniform gravity (the scene's `gravity`): an acceleration, no force.
@@ -317,6 +319,10 @@ pub enum Extra {
     Anchor(Anchor),
     /// A hand on the net.
     Grab(Grab),
+    /// Air blowing on the net's faces (`[wind]`, [`crate::wind`]).
+    Wind(Wind),
+    /// The net against itself (`net.self_collision`, [`crate::collide`]).
+    SelfCollision(SelfCollision),
 }
 
 /// Calls `$body` with `$t` bound to the term inside an [`Extra`] (static dispatch: one match
@@ -326,6 +332,8 @@ macro_rules! with_extra {
         match $e {
             Extra::Anchor($t) => $body,
             Extra::Grab($t) => $body,
+            Extra::Wind($t) => $body,
+            Extra::SelfCollision($t) => $body,
         }
     };
 }
@@ -339,6 +347,64 @@ pub struct ForceList {
     pub contact: Contact,
     /// Further terms, summed after the contact springs in list order.
     pub extra: Vec<Extra>,
+}
+
+impl ForceList {
+    /// Sets the time the time-dependent terms (the wind's gust) are evaluated at, s.
+    pub fn set_time(&mut self, t: f64) {
+        for e in &mut self.extra {
+            if let Extra::Wind(w) = e {
+                w.set_time(t);
+            }
+        }
+    }
+
+    /// The power the non-conservative terms (the wind) deliver at velocities `v` with the
+    /// forces of the last [`ForceTerm::prepare`], Σ f · v.
+    #[must_use]
+    pub fn extra_power(&self, v: &Vec3s) -> f64 {
+        self.extra
+            .iter()
+            .map(|e| match e {
+                Extra::Wind(w) => w.power(v),
+                _ => 0.0,
+            })
+            .sum()
+    }
+
+    /// The wind term, if the list has one.
+    #[must_use]
+    pub fn wind(&self) -> Option<&Wind> {
+        self.extra.iter().find_map(|e| match e {
+            Extra::Wind(w) => Some(w),
+            _ => None,
+        })
+    }
+
+    /// The wind term, if the list has one, to edit.
+    pub fn wind_mut(&mut self) -> Option<&mut Wind> {
+        self.extra.iter_mut().find_map(|e| match e {
+            Extra::Wind(w) => Some(w),
+            _ => None,
+        })
+    }
+
+    /// The self-collision term, if the list has one.
+    #[must_use]
+    pub fn self_collision(&self) -> Option<&SelfCollision> {
+        self.extra.iter().find_map(|e| match e {
+            Extra::SelfCollision(c) => Some(c),
+            _ => None,
+        })
+    }
+
+    /// The self-collision term, if the list has one, to edit.
+    pub fn self_collision_mut(&mut self) -> Option<&mut SelfCollision> {
+        self.extra.iter_mut().find_map(|e| match e {
+            Extra::SelfCollision(c) => Some(c),
+            _ => None,
+        })
+    }
 }
 
 impl ForceTerm for ForceList {

@@ -25,6 +25,7 @@
 
 pub mod body;
 mod check;
+pub mod collide;
 pub mod contact;
 pub mod error;
 pub mod events;
@@ -39,6 +40,7 @@ pub mod sea;
 pub mod sim;
 pub mod term;
 pub mod waves;
+pub mod wind;
 
 pub use error::{SceneError, SimError};
 pub use goal::GoalSim;

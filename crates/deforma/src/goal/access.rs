@@ -276,7 +276,7 @@ impl GoalSim {
         crate::check::positive("ball.mass", mass)?;
         self.ball = Ball { radius, mass };
         let b = self.ball_index();
-        self.inv_mass[b] = 1.0 / mass;
+        self.inv_mass[b] = if self.ball_fixed { 0.0 } else { 1.0 / mass };
         self.rebase();
         Ok(())
     }

@@ -4,7 +4,8 @@
 use crate::body::Ball;
 use crate::contact::{Contact, ContactMode, SweepScratch};
 use crate::error::{SceneError, SimError};
-use crate::forces::{ForceList, ForceTerm, Gravity};
+use crate::collide::SelfCollision;
+use crate::forces::{Extra, ForceList, ForceTerm, Gravity};
 use crate::implicit::{ImplicitEuler, ImplicitSystem};
 use crate::integrate::{self, Dynamics, Scratch, State, StiffnessBounds};
 use crate::integrate::{Integrator, Substeps};
@@ -12,6 +13,7 @@ use crate::net::DampingMode;
 use crate::net::{FusedScratch, Net};
 use crate::par::PARALLEL_THRESHOLD;
 use crate::scene::{Scene, SceneKind};
+use crate::wind::Wind;
 use crate::Vec3s;
 use rayon::prelude::*;
 
@@ -141,6 +143,13 @@ pub struct GoalSim {
     known_finite: bool,
     /// The divergence watch's sums of the state after the last fused sweep (saves a pass).
     fused_sums: Option<MonitorPart>,
+    /// Whether the ball is held where it is (`ball.fixed`).
+    ball_fixed: bool,
+    /// Work the non-conservative terms (the wind) have done on the net since the last rebase,
+    /// its positive part, sub-step by sub-step (see [`GoalSim::step`]'s check).
+    extra_work: f64,
+    /// Net pairs the last step's self-collision projection separated (0 without it).
+    self_contacts: usize,
 }
 
 /// What one step did.
@@ -201,6 +210,19 @@ impl GoalSim {
             mass: b.goal_mass(),
         };
         let n = net.len();
+        let net_cfg = scene.net_or_default();
+        let mut extra = Vec::new();
+        if let Some(w) = &scene.wind {
+            extra.push(Extra::Wind(Wind::new(w, net.nx, net.ny, net.spacing)));
+        }
+        if net_cfg.self_collision {
+            extra.push(Extra::SelfCollision(SelfCollision::new(
+                net_cfg.thickness,
+                net_cfg.stiffness,
+                net.nx,
+                n,
+            )));
+        }
         let rest = net.rest_positions();
         let mut state = State::zeros(n + 1);
         for a in 0..3 {
@@ -208,14 +230,15 @@ impl GoalSim {
         }
         state.x[2][n] = b.distance;
         for a in 0..3 {
-            state.v[a][n] = b.velocity[a];
+            // A fixed ball has no velocity (the scene's check refuses one).
+            state.v[a][n] = if b.fixed { 0.0 } else { b.velocity[a] };
         }
         let mut inv_mass: Vec<f64> = net
             .pinned
             .iter()
             .map(|&p| if p { 0.0 } else { 1.0 / net.node_mass })
             .collect();
-        inv_mass.push(1.0 / ball.mass);
+        inv_mass.push(if b.fixed { 0.0 } else { 1.0 / ball.mass });
         let initial_springs = net.live_springs();
         let window = ((TEAR_WINDOW / scene.sim.dt).ceil() as usize).clamp(1, 1_000_000);
         let n_all = n + 1;
@@ -225,7 +248,7 @@ impl GoalSim {
                     acceleration: scene.gravity,
                 },
                 contact: Contact::new(&scene.contact_or_default()),
-                extra: Vec::new(),
+                extra,
             },
             dt: scene.sim.dt,
             substeps: scene.sim.substeps,
@@ -277,6 +300,9 @@ impl GoalSim {
             pending_tear: Vec::new(),
             known_finite: false,
             fused_sums: None,
+            ball_fixed: b.fixed,
+            extra_work: 0.0,
+            self_contacts: 0,
             net,
             ball,
         }
@@ -304,6 +330,7 @@ impl GoalSim {
             self.ball_start[a] = self.state.x[a][n];
         }
         self.monitor = self.scan();
+        self.extra_work = 0.0;
         self.energy0 = self.net_kinetic_energy()
             + self.ball_kinetic_energy()
             + self.spring_energy()
@@ -313,7 +340,7 @@ impl GoalSim {
     /// The energy the divergence check allows, now: the kinetic and elastic energy at the last
     /// [`GoalSim::rebase`] plus the work gravity has done since (see [`GoalSim::step`]).
     pub fn energy_budget(&self) -> f64 {
-        self.energy0 + self.monitor.gravity_work
+        self.energy0 + self.monitor.gravity_work + self.extra_work
     }
 
     /// Sets the length of the run, s, that `sim.substeps = "auto"` plans explicit Euler's
@@ -399,7 +426,12 @@ impl GoalSim {
         self.cg_iterations = 0;
         self.cg_residual = 0.0;
         self.impulses = 0;
-        for _ in 0..subs {
+        self.self_contacts = 0;
+        let has_extras = !self.forces.extra.is_empty();
+        for k in 0..subs {
+            if has_extras {
+                self.prepare_extras(self.steps as f64 * self.dt + k as f64 * h);
+            }
             let swept = self.forces.contact.mode == ContactMode::Swept;
             if swept {
                 for (d, s) in self.x_prev.iter_mut().zip(&self.state.x) {
@@ -433,6 +465,9 @@ impl GoalSim {
                     h,
                     &mut self.sweep,
                 );
+            }
+            if has_extras {
+                self.finish_extras(h);
             }
             info.contacts = info.contacts.max(self.contacts);
             let broke = self.tear();
@@ -525,15 +560,18 @@ impl GoalSim {
         );
         let w = self.inv_mass[n];
         let g = self.forces.acceleration();
-        for a in 0..3 {
-            let f = if has_extras {
-                rep.ball_force[a] + on_ball[a]
-            } else {
-                rep.ball_force[a]
-            };
-            let vn = self.state.v[a][n] + h * (f * w + g[a]);
-            self.state.v[a][n] = vn;
-            self.state.x[a][n] += h * vn;
+        // A fixed ball (inverse mass 0) stays where it is; a free one always has w > 0.
+        if w > 0.0 {
+            for a in 0..3 {
+                let f = if has_extras {
+                    rep.ball_force[a] + on_ball[a]
+                } else {
+                    rep.ball_force[a]
+                };
+                let vn = self.state.v[a][n] + h * (f * w + g[a]);
+                self.state.v[a][n] = vn;
+                self.state.x[a][n] += h * vn;
+            }
         }
         self.contacts = rep.contacts;
         self.fused_sums = Some(MonitorPart {
@@ -549,6 +587,43 @@ impl GoalSim {
                 .iter()
                 .chain(&self.state.v)
                 .all(|a| a[n].is_finite());
+    }
+
+    /// Whether stage 2 takes the fused sweep (which calls the list's `prepare` itself).
+    fn fused_path(&self) -> bool {
+        self.integrator == Integrator::SymplecticEuler
+            && self.forces.contact.mode == ContactMode::Springs
+    }
+
+    /// Before stage 2, with extra terms: the time the wind's gust is taken at, the
+    /// self-collision's pair list made valid for the present positions, and (off the fused
+    /// sweep, which does it itself) the wind's forces at the sub-step's start, for the
+    /// watch's account of its work.
+    fn prepare_extras(&mut self, t: f64) {
+        self.forces.set_time(t);
+        if let Some(c) = self.forces.self_collision_mut() {
+            c.refresh(&self.state.x);
+        }
+        if !self.fused_path() && self.forces.wind().is_some() {
+            self.forces.prepare(&self.state.x, &self.state.v);
+        }
+    }
+
+    /// Stage 3b, with extra terms: the wind's work over the sub-step (the positive part of
+    /// its power at the new velocities, h · max(0, Σ f · v)) is added to what the watch
+    /// allows, and self-collision's projection separates the pairs closer than the thickness
+    /// ([`SelfCollision::project`]).
+    fn finish_extras(&mut self, h: f64) {
+        let power = self.forces.extra_power(&self.state.v);
+        if power > 0.0 {
+            self.extra_work += h * power;
+        }
+        if let Some(c) = self.forces.self_collision_mut() {
+            self.self_contacts += c.project(&mut self.state.x, &mut self.state.v, &self.inv_mass);
+            // The state moved after the sweep measured it.
+            self.fused_sums = None;
+            self.known_finite = false;
+        }
     }
 
     /// Stage 4: tearing — the springs marked in stage 2 are removed in one pass.

@@ -229,6 +229,12 @@ pub struct NetConfig {
     pub layout: Layout,
     /// Pinned particles. Default `"border"`.
     pub pinned: Pinned,
+    /// Whether non-neighbouring particles are kept `thickness` apart ([`crate::collide`]).
+    /// Default false.
+    pub self_collision: bool,
+    /// The distance self-collision keeps between non-neighbouring particles, units; below the
+    /// smallest rest distance of two of them. Default 5.
+    pub thickness: f64,
 }
 
 impl Default for NetConfig {
@@ -243,6 +249,8 @@ impl Default for NetConfig {
             break_force: 200.0,
             layout: Layout::Structural,
             pinned: Pinned::Border,
+            self_collision: false,
+            thickness: 5.0,
         }
     }
 }
@@ -281,6 +289,21 @@ impl NetConfig {
         non_negative("net.damping", n.damping)?;
         positive("net.node_mass", n.node_mass)?;
         check_break_force(n.break_force)?;
+        positive("net.thickness", n.thickness)?;
+        let closest = crate::collide::closest_non_neighbours(n.spacing);
+        if n.self_collision && n.thickness >= closest {
+            return Err(SceneError::invalid(
+                "net.thickness",
+                crate::check::num(n.thickness),
+                &format!(
+                    "with net.self_collision it must be below {}, the smallest rest distance \
+                     between two particles not joined by a spring (at net.spacing {:?}), or \
+                     the net at rest would already touch itself",
+                    crate::check::num(closest),
+                    n.spacing
+                ),
+            ));
+        }
         if let Pinned::List(l) = &n.pinned {
             for &[i, j] in l {
                 if i >= n.nodes[0] as usize || j >= n.nodes[1] as usize {
@@ -323,4 +346,6 @@ pub const KEYS: &[(&str, &str)] = &[
     ("net.break_force", "elastic tension that breaks a spring; inf = never"),
     ("net.layout", "structural | shear | bend | structural-shear | structural-bend | shear-bend | structural-shear-bend"),
     ("net.pinned", "none | corners | border | top | goal | [[i, j], ...]"),
+    ("net.self_collision", "keep particles not joined by a spring net.thickness apart: true | false"),
+    ("net.thickness", "distance self-collision keeps between particles, units, > 0"),
 ];

@@ -51,6 +51,7 @@ fn all() -> impl Iterator<Item = (&'static str, &'static str)> {
         .chain(crate::net::KEYS)
         .chain(crate::body::KEYS)
         .chain(crate::contact::KEYS)
+        .chain(crate::wind::KEYS)
         .chain(crate::waves::SEA_KEYS)
         .copied()
 }
@@ -83,6 +84,10 @@ pub fn keys() -> Vec<KeyDoc> {
             section(toml::Value::try_from(ContactConfig::default())),
         ),
         ("sea", section(toml::Value::try_from(SeaConfig::default()))),
+        (
+            "wind",
+            section(toml::Value::try_from(crate::wind::WindConfig::default())),
+        ),
     ];
     // The preset's keys are absent by default; what holds then is the preset's parameters
     // with their defaults filled in (`SeaConfig::preset_params`).
@@ -103,6 +108,7 @@ pub fn keys() -> Vec<KeyDoc> {
                     num(DEFAULT_DENSITY_RATIO)
                 )),
                 "ball.drag" => Some(num(DEFAULT_DRAG)),
+                "ball.fixed" => Some("false".to_string()),
                 "sea.preset" | "sea.waves" => None,
                 k if k.starts_with("sea.") && preset.contains_key(&k[4..]) => {
                     preset.get(&k[4..]).map(show)

@@ -23,6 +23,7 @@ pub use crate::check::num;
 pub use crate::contact::{ContactConfig, ContactMode};
 pub use crate::integrate::{Integrator, SimConfig, Substeps, MAX_STEPS};
 pub use crate::net::{DampingMode, Layout, NetConfig, Pinned};
+pub use crate::wind::WindConfig;
 
 /// A whole scene: either a goal net (`[net]`, the default) or a sea (`[sea]`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -49,6 +50,9 @@ pub struct Scene {
     /// The sea (sea scenes).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sea: Option<crate::waves::SeaConfig>,
+    /// Air blowing on the net (goal scenes; see [`crate::wind`]). Absent: no wind.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wind: Option<crate::wind::WindConfig>,
     /// What a hand does to the net during the run (goal scenes; see [`crate::events`]).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub events: Vec<crate::events::Event>,
@@ -87,6 +91,8 @@ pub const BUILTINS: &[(&str, &str)] = &[
         "gerstner-wave",
         include_str!("../../../../scenes/gerstner-wave.toml"),
     ),
+    ("flag", include_str!("../../../../scenes/flag.toml")),
+    ("drape", include_str!("../../../../scenes/drape.toml")),
 ];
 
 impl Scene {
@@ -196,6 +202,16 @@ impl Scene {
                 ball.validate_goal()?;
                 let contact = self.contact_or_default();
                 contact.validate()?;
+                if let Some(w) = &self.wind {
+                    w.validate()?;
+                }
+                if ball.fixed && ball.velocity != [0.0; 3] {
+                    return Err(SceneError::invalid(
+                        "ball.velocity",
+                        format!("{:?}", ball.velocity),
+                        "a fixed ball (ball.fixed = true) does not move: give [0, 0, 0]",
+                    ));
+                }
                 crate::events::validate(
                     &self.events,
                     self.net_or_default().nodes,
@@ -212,6 +228,20 @@ impl Scene {
                 Ok(())
             }
             SceneKind::Sea => {
+                if self.ball_or_default().fixed {
+                    return Err(SceneError::invalid(
+                        "ball.fixed",
+                        "true",
+                        "only a goal scene's ball can be held fixed; a sea ball floats",
+                    ));
+                }
+                if self.wind.is_some() {
+                    return Err(SceneError::invalid(
+                        "wind",
+                        "present",
+                        "the wind blows on a net: only a goal scene has [wind]",
+                    ));
+                }
                 if !self.events.is_empty() {
                     return Err(SceneError::invalid(
                         "events",
