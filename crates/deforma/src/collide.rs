@@ -44,14 +44,9 @@ pub fn neighbours(p: usize, q: usize, nx: usize) -> bool {
 #[must_use]
 pub fn closest_non_neighbours(spacing: [f64; 2]) -> f64 {
     let [sx, sy] = spacing;
-    [
-        (2.0 * sx).hypot(sy),
-        sx.hypot(2.0 * sy),
-        3.0 * sx,
-        3.0 * sy,
-    ]
-    .into_iter()
-    .fold(f64::INFINITY, f64::min)
+    [(2.0 * sx).hypot(sy), sx.hypot(2.0 * sy), 3.0 * sx, 3.0 * sy]
+        .into_iter()
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// A dense spatial hash of points (Ten Minute Physics, "spatial hashing"): cells of a given
@@ -66,7 +61,8 @@ pub struct SpatialHash {
 impl SpatialHash {
     #[inline]
     fn slot(c: [i64; 3], size: usize) -> usize {
-        let h = (c[0].wrapping_mul(92_837_111)) ^ (c[1].wrapping_mul(689_287_499))
+        let h = (c[0].wrapping_mul(92_837_111))
+            ^ (c[1].wrapping_mul(689_287_499))
             ^ (c[2].wrapping_mul(283_923_481));
         (h.unsigned_abs() % size as u64) as usize
     }
@@ -397,10 +393,9 @@ impl ForceTerm for SelfCollision {
         let mut e = 0.0;
         for &(p, q) in &self.pairs {
             let (p, q) = (p as usize, q as usize);
-            if let Some((_, o)) = self.pair_force(
-                [x[0][p], x[1][p], x[2][p]],
-                [x[0][q], x[1][q], x[2][q]],
-            ) {
+            if let Some((_, o)) =
+                self.pair_force([x[0][p], x[1][p], x[2][p]], [x[0][q], x[1][q], x[2][q]])
+            {
                 e += 0.5 * self.stiffness * o * o;
             }
         }
@@ -436,7 +431,16 @@ mod tests {
     fn neighbours_are_the_springs_of_every_layout() {
         let nx = 10;
         let p = 5 * nx + 5;
-        let yes = [(1, 0), (0, 1), (1, 1), (1, -1), (2, 0), (0, 2), (-2, 0), (0, -2)];
+        let yes = [
+            (1, 0),
+            (0, 1),
+            (1, 1),
+            (1, -1),
+            (2, 0),
+            (0, 2),
+            (-2, 0),
+            (0, -2),
+        ];
         for (di, dj) in yes {
             let q = ((5 + dj) * nx as isize + 5 + di) as usize;
             assert!(neighbours(p, q, nx), "({di}, {dj})");

@@ -81,9 +81,15 @@ impl WindConfig {
 /// The keys of `[wind]` (dotted name, what it is and its unit).
 pub const KEYS: &[(&str, &str)] = &[
     ("wind.velocity", "the air's velocity [x, y, z], units/s"),
-    ("wind.drag", "drag coefficient C_D, along a face's normal, >= 0"),
+    (
+        "wind.drag",
+        "drag coefficient C_D, along a face's normal, >= 0",
+    ),
     ("wind.lift", "lift coefficient C_L, across the flow, >= 0"),
-    ("wind.air_density", "density of the air, mass per cubic unit"),
+    (
+        "wind.air_density",
+        "density of the air, mass per cubic unit",
+    ),
     (
         "wind.gust_amplitude",
         "gust: the velocity is scaled by 1 + amplitude sin(2 pi t / period), >= 0",
@@ -230,8 +236,10 @@ impl Wind {
         [[p00, p10, p11], [p00, p11, p01]]
     }
 
-    /// Calls `add(p, f)` with each particle's share of each triangle's force, cells in order.
-    fn each_share(&self, x: &Vec3s, v: &Vec3s, mut add: impl FnMut(usize, [f64; 3])) {
+    /// Calls `add(p, f)` with each particle's share of each triangle's force, cells in order
+    /// (at velocities `v`, or with the net at rest for `None`).
+    fn each_share(&self, x: &Vec3s, v: Option<&Vec3s>, mut add: impl FnMut(usize, [f64; 3])) {
+        let vel = |p: usize| v.map_or([0.0; 3], |v| at(v, p));
         let air = self.air();
         for j in 0..self.ny.saturating_sub(1) {
             for i in 0..self.nx.saturating_sub(1) {
@@ -239,7 +247,7 @@ impl Wind {
                     let f = self.face_force(
                         air,
                         [at(x, t[0]), at(x, t[1]), at(x, t[2])],
-                        [at(v, t[0]), at(v, t[1]), at(v, t[2])],
+                        [vel(t[0]), vel(t[1]), vel(t[2])],
                     );
                     let third = [f[0] / 3.0, f[1] / 3.0, f[2] / 3.0];
                     for p in t {
@@ -262,11 +270,11 @@ impl Wind {
     }
 
     /// Force per unit of speed on one particle at most, at the peak wind over a net at rest:
-    /// six triangles, a ninth each (a third of the force, from a third of the face velocity),
-    /// `|∂F/∂w| ≤ ½ ρ A (2 C_D + 5 C_L) |w|`.
+    /// six triangles, a third of each one's (the row sum: a third of the force, from the three
+    /// corners' velocities), `|∂F/∂w| ≤ ½ ρ A (2 C_D + 5 C_L) |w|`.
     fn damping_bound(&self) -> f64 {
         let speed = dot(self.velocity, self.velocity).sqrt() * (1.0 + self.gust_amplitude);
-        6.0 / 9.0
+        6.0 / 3.0
             * 0.5
             * self.air_density
             * self.rest_area
@@ -281,7 +289,7 @@ impl ForceTerm for Wind {
     }
 
     fn add_forces(&self, x: &Vec3s, v: &Vec3s, _n: usize, f: &mut Vec3s) -> usize {
-        self.each_share(x, v, |p, s| {
+        self.each_share(x, Some(v), |p, s| {
             for a in 0..3 {
                 f[a][p] += s[a];
             }
@@ -302,8 +310,11 @@ impl ForceTerm for Wind {
 
     /// The damping part of the drag along the normal, linearised at a net at rest (implicit
     /// Euler's right-hand side evaluates the forces at v = 0, see [`ForceTerm::add_forces`]):
-    /// with `w` the air's velocity, `∂F/∂v_f` along `n̂` is `−½ ρ C_D A |w| (1 + c²)`, and a
-    /// corner gets a ninth of it per triangle, as the block `h D u uᵀ` along its mean normal
+    /// with `w` the air's velocity, `∂F/∂v_f` along `n̂` is `−½ ρ C_D A |w| (1 + c²)`. A corner
+    /// feels a third of the face's force and the face moves at the mean of its corners, so the
+    /// exact blocks join the three corners (a ninth each); [`PointBlocks`] holds a particle's
+    /// own block only, so each corner takes the row sum, a third (lumped: exact when the face
+    /// moves as one, the mode the wind damps), as the block `h D u uᵀ` along its mean normal
     /// `u`. The rest of the Jacobian (the lift's, the normal's turn with the positions) is left
     /// out: it is not symmetric, and the matrix must stay definite.
     fn add_blocks(&self, x: &Vec3s, n: usize, h: f64, blocks: &mut PointBlocks) {
@@ -323,7 +334,7 @@ impl ForceTerm for Wind {
                         continue;
                     }
                     let c = dot(nv, air) / (nn * wl);
-                    let d = 0.25 * self.air_density * nn * self.drag * wl * (1.0 + c * c) / 9.0;
+                    let d = 0.25 * self.air_density * nn * self.drag * wl * (1.0 + c * c) / 3.0;
                     for p in t {
                         coef[p] += d;
                         for a in 0..3 {
@@ -362,6 +373,15 @@ impl ForceTerm for Wind {
     fn add_ball(&self, _: &Vec3s, _: &Vec3s, _: usize, _: &mut [f64; 3]) {}
 
     fn prepare(&mut self, x: &Vec3s, v: &Vec3s) {
+        self.prepare_at(x, Some(v));
+    }
+}
+
+impl Wind {
+    /// [`ForceTerm::prepare`] at velocities `v`, or with the net at rest for `None` (the
+    /// force implicit Euler's right-hand side takes, whose power bounds the wind's work in
+    /// an implicit step: see [`crate::goal::GoalSim::step`]).
+    pub fn prepare_at(&mut self, x: &Vec3s, v: Option<&Vec3s>) {
         let n = self.nx * self.ny;
         let mut out = std::mem::take(&mut self.prepared);
         out.clear();

@@ -47,6 +47,77 @@ impl GoalSim {
         self.rebase();
     }
 
+    /// Net pairs the last step's self-collision projection separated (in contact; 0 without
+    /// `net.self_collision`).
+    #[must_use]
+    pub fn self_contacts(&self) -> usize {
+        self.self_contacts
+    }
+
+    /// The wind (`[wind]`), if the net has one.
+    #[must_use]
+    pub fn wind(&self) -> Option<crate::wind::WindConfig> {
+        self.forces.wind().map(crate::wind::Wind::config)
+    }
+
+    /// Sets the wind (`[wind]`, checked as a scene's), or takes it away with `None`: a live
+    /// edit, from the next step.
+    pub fn set_wind(&mut self, wind: Option<&crate::wind::WindConfig>) -> Result<(), SceneError> {
+        if let Some(w) = wind {
+            w.validate()?;
+        }
+        match (wind, self.forces.wind_mut()) {
+            (Some(cfg), Some(w)) => w.set_config(cfg),
+            (Some(cfg), None) => {
+                let w = crate::wind::Wind::new(cfg, self.net.nx, self.net.ny, self.net.spacing);
+                self.forces.extra.push(Extra::Wind(w));
+            }
+            (None, _) => self.forces.extra.retain(|e| !matches!(e, Extra::Wind(_))),
+        }
+        self.rebase();
+        Ok(())
+    }
+
+    /// Self-collision's thickness, if it is on (`net.self_collision`, `net.thickness`).
+    #[must_use]
+    pub fn self_collision(&self) -> Option<f64> {
+        self.forces.self_collision().map(|c| c.thickness)
+    }
+
+    /// Turns self-collision on with `thickness` (checked as `net.thickness` is: > 0 and below
+    /// the smallest rest distance of two particles not joined by a spring), or off with `None`.
+    pub fn set_self_collision(&mut self, thickness: Option<f64>) -> Result<(), SceneError> {
+        match thickness {
+            Some(t) => {
+                let mut cfg = crate::net::NetConfig {
+                    spacing: self.net.spacing,
+                    self_collision: true,
+                    thickness: t,
+                    ..Default::default()
+                };
+                cfg.nodes = [self.net.nx as u32, self.net.ny as u32];
+                cfg.validate()?;
+                if let Some(c) = self.forces.self_collision_mut() {
+                    c.set_thickness(t);
+                } else {
+                    let c = crate::collide::SelfCollision::new(
+                        t,
+                        self.net.stiffness,
+                        self.net.nx,
+                        self.net.len(),
+                    );
+                    self.forces.extra.push(Extra::SelfCollision(c));
+                }
+            }
+            None => self
+                .forces
+                .extra
+                .retain(|e| !matches!(e, Extra::SelfCollision(_))),
+        }
+        self.rebase();
+        Ok(())
+    }
+
     /// Removes every extra term.
     pub fn clear_terms(&mut self) {
         self.forces.extra.clear();
@@ -222,6 +293,10 @@ impl GoalSim {
     pub fn set_stiffness(&mut self, k: f64) -> Result<(), SceneError> {
         crate::check::non_negative("net.stiffness", k)?;
         self.net.stiffness = k;
+        if let Some(c) = self.forces.self_collision_mut() {
+            // The penalty springs are as stiff as the net's.
+            c.stiffness = k;
+        }
         self.energy_floor = Self::floor_of(&self.net);
         self.rebase();
         Ok(())

@@ -2,9 +2,9 @@
 //! [`GoalSim::step`] advances it; [`GoalRecorder`] gathers the figures a run reports.
 
 use crate::body::Ball;
+use crate::collide::SelfCollision;
 use crate::contact::{Contact, ContactMode, SweepScratch};
 use crate::error::{SceneError, SimError};
-use crate::collide::SelfCollision;
 use crate::forces::{Extra, ForceList, ForceTerm, Gravity};
 use crate::implicit::{ImplicitEuler, ImplicitSystem};
 use crate::integrate::{self, Dynamics, Scratch, State, StiffnessBounds};
@@ -604,8 +604,14 @@ impl GoalSim {
         if let Some(c) = self.forces.self_collision_mut() {
             c.refresh(&self.state.x);
         }
-        if !self.fused_path() && self.forces.wind().is_some() {
-            self.forces.prepare(&self.state.x, &self.state.v);
+        if !self.fused_path() {
+            // Implicit Euler applies the wind on a net at rest less its damping block,
+            // `F(x, 0) − D v1`, whose power is at most `F(x, 0) · v1`: the watch counts that.
+            let implicit = self.integrator == Integrator::ImplicitEuler;
+            let (x, v) = (&self.state.x, &self.state.v);
+            if let Some(w) = self.forces.wind_mut() {
+                w.prepare_at(x, (!implicit).then_some(v));
+            }
         }
     }
 

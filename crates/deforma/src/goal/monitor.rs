@@ -204,8 +204,7 @@ impl GoalSim {
                 integrator: self.integrator.name().to_string(),
             });
         }
-        let avail =
-            (self.energy0 + mon.gravity_work + mon.gravity_lead + self.extra_work).max(0.0);
+        let avail = (self.energy0 + mon.gravity_work + mon.gravity_lead + self.extra_work).max(0.0);
         let bound = ENERGY_FACTOR * avail + self.energy_floor;
         if mon.kinetic > bound {
             self.limit();
