@@ -212,6 +212,13 @@ fn apply_goal(g: &mut GoalSim, edit: &Scene) -> Result<(), SceneError> {
     if (b.radius, b.goal_mass()) != (g.ball().radius, g.ball().mass) {
         g.set_ball(b.radius, b.goal_mass())?;
     }
+    if edit.wind != g.wind() {
+        g.set_wind(edit.wind.as_ref())?;
+    }
+    let thickness = n.self_collision.then_some(n.thickness);
+    if thickness != g.self_collision() {
+        g.set_self_collision(thickness)?;
+    }
     Ok(())
 }
 
@@ -237,7 +244,10 @@ fn normalise(s: &Scene) -> Scene {
         n.damping = d.damping;
         n.damping_mode = d.damping_mode;
         n.break_force = d.break_force;
+        n.self_collision = d.self_collision;
+        n.thickness = d.thickness;
         s.net = Some(n);
+        s.wind = None;
         s.contact = Some(deforma::scene::ContactConfig::default());
         let mut b = s.ball_or_default();
         b.radius = 1.0;

@@ -78,6 +78,60 @@ pub struct Cell {
     pub report_time: Option<f64>,
     /// The report's spring count at this size, if it has one.
     pub report_springs: Option<usize>,
+    /// With `net.self_collision`: the share of a step the collision search takes (the
+    /// spatial hash's rebuilds of the pair list, per step, times one rebuild's time, over the
+    /// time per step), and the rebuilds per step.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub collision_search: Option<CollisionShare>,
+}
+
+/// The share of a step self-collision's search takes (see [`Cell::collision_search`]).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct CollisionShare {
+    /// Pair-list rebuilds per step over the timed and warm-up steps.
+    pub rebuilds_per_step: f64,
+    /// Median time of one rebuild (the hash over the net's final positions), s.
+    pub rebuild_s: f64,
+    /// rebuilds_per_step × rebuild_s / time per step.
+    pub share: f64,
+}
+
+/// Times the collision search of `sim`'s self-collision, if it has one, given the rebuilds and
+/// steps at the start of the timing and the time per step.
+fn collision_share(
+    sim: &GoalSim,
+    start: Option<(u64, u64)>,
+    time_per_step: f64,
+) -> Option<CollisionShare> {
+    let c = sim.forces().self_collision()?;
+    let (r0, s0) = start?;
+    let steps = (sim.steps() - s0).max(1) as f64;
+    let rebuilds_per_step = (c.rebuilds() - r0) as f64 / steps;
+    let n = sim.net().len();
+    let nx = sim.net().nx;
+    let x = &sim.state().x;
+    let xs: [&[f64]; 3] = std::array::from_fn(|a| &x[a][..n]);
+    let mut hash = deforma::collide::SpatialHash::default();
+    let mut out = Vec::new();
+    let mut times: Vec<f64> = (0..7)
+        .map(|_| {
+            let t = std::time::Instant::now();
+            hash.pairs_within(
+                xs,
+                c.search_radius(),
+                |p, q| deforma::collide::neighbours(p, q, nx),
+                &mut out,
+            );
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    let rebuild_s = times[times.len() / 2];
+    Some(CollisionShare {
+        rebuilds_per_step,
+        rebuild_s,
+        share: rebuilds_per_step * rebuild_s / time_per_step,
+    })
 }
 
 /// The whole benchmark.
@@ -203,6 +257,10 @@ fn time_cell(
     let steps = args
         .steps
         .unwrap_or_else(|| (4_000_000 / springs.max(1)).clamp(2, 1000) as u64);
+    let start = sim
+        .forces()
+        .self_collision()
+        .map(|c| (c.rebuilds(), sim.steps()));
     let (t, min) = sample(steps, args.samples, |k| {
         for _ in 0..k {
             sim.step()?;
@@ -227,6 +285,7 @@ fn time_cell(
         samples: args.samples,
         report_time: ri.and_then(|r| REPORT_TIME[li][r]),
         report_springs: ri.and_then(|r| REPORT_SPRINGS[li][r]),
+        collision_search: collision_share(&sim, start, t),
     })
 }
 
@@ -295,6 +354,19 @@ pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
         );
     } else {
         print!("{}", tables(&result, &layouts, &sizes));
+        for c in &result.cells {
+            if let Some(cs) = c.collision_search {
+                println!(
+                    "self-collision search, {} {}: {:.2} % of a step ({:.4} pair-list rebuilds \
+                     per step of {:.3e} s each)",
+                    c.layout,
+                    c.particles,
+                    100.0 * cs.share,
+                    cs.rebuilds_per_step,
+                    cs.rebuild_s
+                );
+            }
+        }
     }
     Ok(())
 }

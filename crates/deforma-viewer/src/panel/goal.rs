@@ -1,6 +1,7 @@
-//! The goal scene's section of the panel: the net, the ball, the contact springs.
+//! The goal scene's section of the panel: the net (self-collision included), the ball, the
+//! contact springs, the wind.
 
-use deforma::scene::{ContactMode, DampingMode, Layout, Pinned, Scene};
+use deforma::scene::{ContactMode, DampingMode, Layout, Pinned, Scene, WindConfig};
 use three_d::egui;
 
 use super::widgets::{combo, drag, slider, vec3_row, ON_RESET};
@@ -108,6 +109,19 @@ pub fn goal_keys(ui: &mut egui::Ui, s: &mut Scene) -> bool {
                     false,
                 );
             }
+            ch |= ui
+                .checkbox(&mut net.self_collision, "self-collision")
+                .changed();
+            if net.self_collision {
+                ch |= slider(
+                    ui,
+                    "thickness",
+                    &mut net.thickness,
+                    0.1..=100.0,
+                    true,
+                    false,
+                );
+            }
         });
     egui::CollapsingHeader::new("Ball")
         .default_open(true)
@@ -131,6 +145,15 @@ pub fn goal_keys(ui: &mut egui::Ui, s: &mut Scene) -> bool {
             }
             ch |= vec3_row(ui, "velocity", &mut ball.velocity, 5.0, true);
             ch |= slider(ui, "distance", &mut ball.distance, 1.0..=2000.0, true, true);
+            if ui
+                .checkbox(&mut ball.fixed, format!("fixed{ON_RESET}"))
+                .changed()
+            {
+                if ball.fixed {
+                    ball.velocity = [0.0; 3];
+                }
+                ch = true;
+            }
         });
     egui::CollapsingHeader::new("Contact")
         .default_open(false)
@@ -171,10 +194,55 @@ pub fn goal_keys(ui: &mut egui::Ui, s: &mut Scene) -> bool {
                 false,
             );
         });
+    ch |= wind_keys(ui, &mut s.wind);
     if ch {
         s.net = Some(net);
         s.ball = Some(ball);
         s.contact = Some(contact);
     }
+    ch
+}
+
+/// The `[wind]` keys (all live): a check box adds or removes the section.
+fn wind_keys(ui: &mut egui::Ui, wind: &mut Option<WindConfig>) -> bool {
+    let mut ch = false;
+    egui::CollapsingHeader::new("Wind")
+        .default_open(wind.is_some())
+        .show(ui, |ui| {
+            let mut on = wind.is_some();
+            if ui.checkbox(&mut on, "wind").changed() {
+                *wind = on.then(WindConfig::default);
+                ch = true;
+            }
+            if let Some(w) = wind {
+                ch |= vec3_row(ui, "velocity", &mut w.velocity, 5.0, false);
+                ch |= slider(ui, "drag", &mut w.drag, 0.0..=3.0, false, false);
+                ch |= slider(ui, "lift", &mut w.lift, 0.0..=3.0, false, false);
+                ch |= slider(
+                    ui,
+                    "air density",
+                    &mut w.air_density,
+                    1e-8..=1e-4,
+                    true,
+                    false,
+                );
+                ch |= slider(
+                    ui,
+                    "gust amplitude",
+                    &mut w.gust_amplitude,
+                    0.0..=2.0,
+                    false,
+                    false,
+                );
+                ch |= slider(
+                    ui,
+                    "gust period",
+                    &mut w.gust_period,
+                    0.05..=20.0,
+                    true,
+                    false,
+                );
+            }
+        });
     ch
 }
