@@ -299,7 +299,7 @@ impl NetConfig {
                     "with net.self_collision it must be below {}, the smallest rest distance \
                      between two particles not joined by a spring (at net.spacing {:?}), or \
                      the net at rest would already touch itself",
-                    crate::check::num(closest),
+                    (closest * 1e4).floor() / 1e4,
                     n.spacing
                 ),
             ));
