@@ -475,33 +475,3 @@ fn bad_wind_and_thickness_values_are_refused_by_name() {
     assert!(e.contains("wind"), "{e}");
 }
 
-#[test]
-#[ignore]
-fn probe() {
-    let o: Vec<String> = std::env::var("PROBE")
-        .unwrap()
-        .split(' ')
-        .map(|s| s.to_string())
-        .collect();
-    for sc in ["net.self_collision=false", "net.self_collision=true"] {
-        let mut o = o.clone();
-        o.push(sc.to_string());
-        let scene = Scene::from_toml_with(Scene::builtin_text("drape").unwrap(), &o).unwrap();
-        let mut sim = GoalSim::new(&scene).unwrap();
-        let (n, nx) = (sim.net().len(), sim.net().nx);
-        let mut min_seen = f64::INFINITY;
-        let mut contacts = 0;
-        let t0 = std::time::Instant::now();
-        for step in 0..scene.steps() {
-            sim.step().unwrap();
-            contacts += sim.self_contacts();
-            if step % 50 == 0 {
-                min_seen = min_seen.min(closest_non_neighbours(&sim.state().x, n, nx));
-            }
-        }
-        eprintln!(
-            "{sc}: closest {min_seen} contacts {contacts} in {:?}",
-            t0.elapsed()
-        );
-    }
-}
