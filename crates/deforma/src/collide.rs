@@ -80,7 +80,7 @@ impl SpatialHash {
     ) {
         out.clear();
         let n = x[0].len();
-        if n < 2 || !(radius > 0.0) {
+        if n < 2 || radius.is_nan() || radius <= 0.0 {
             return;
         }
         let size = 2 * n;
@@ -242,7 +242,7 @@ impl SelfCollision {
             let moved = (0..n).any(|p| {
                 let d2 = (0..3).map(|a| (x[a][p] - at[p][a]).powi(2)).sum::<f64>();
                 // A NaN is "moved": the watch stops the run, the list is never trusted.
-                !(d2 <= m2)
+                d2.is_nan() || d2 > m2
             });
             if !moved {
                 return false;
@@ -269,7 +269,7 @@ impl SelfCollision {
     fn pair_force(&self, xp: [f64; 3], xq: [f64; 3]) -> Option<([f64; 3], f64)> {
         let d: [f64; 3] = std::array::from_fn(|a| xq[a] - xp[a]);
         let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-        if !(l < self.thickness) || l == 0.0 {
+        if l.is_nan() || l >= self.thickness || l == 0.0 {
             return None;
         }
         let s = self.stiffness * (self.thickness - l) / l;
@@ -308,7 +308,7 @@ impl SelfCollision {
                 }
                 let d: [f64; 3] = std::array::from_fn(|a| x[a][q] - x[a][p]);
                 let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-                if !(l < t) {
+                if l.is_nan() || l >= t {
                     continue;
                 }
                 // On top of each other: part them across the net's rest plane.

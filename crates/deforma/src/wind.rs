@@ -363,7 +363,7 @@ impl ForceTerm for Wind {
         0.0
     }
 
-    /// No stiffness; a damping rate of at most [`Wind::damping_bound`] / m (at the peak wind,
+    /// No stiffness; a damping rate of at most `Wind::damping_bound` / m (at the peak wind,
     /// rest areas).
     fn rates(&self, m: f64) -> (f64, f64) {
         (0.0, self.damping_bound() / m)

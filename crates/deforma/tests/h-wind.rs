@@ -474,4 +474,3 @@ fn bad_wind_and_thickness_values_are_refused_by_name() {
     .to_string();
     assert!(e.contains("wind"), "{e}");
 }
-

@@ -513,11 +513,35 @@ mod tests {
             samples: 1,
             report_time: None,
             report_springs: None,
+            collision_search: None,
         };
         let cells: Vec<Cell> = [1000, 4000, 16000]
             .iter()
             .map(|&s| cell(s, 1e-9 * (s as f64).powf(1.5)))
             .collect();
         assert!((growth(&cells).unwrap() - 1.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_collision_share_counts_the_rebuilds_of_the_timed_steps() {
+        let scene = Scene::builtin("drape").unwrap();
+        let mut sim = GoalSim::new(&scene).unwrap();
+        let start = sim
+            .forces()
+            .self_collision()
+            .map(|c| (c.rebuilds(), sim.steps()));
+        let t = std::time::Instant::now();
+        for _ in 0..400 {
+            sim.step().unwrap();
+        }
+        let per_step = t.elapsed().as_secs_f64() / 400.0;
+        let rebuilt = sim.forces().self_collision().unwrap().rebuilds() - start.unwrap().0;
+        let cs = collision_share(&sim, start, per_step).unwrap();
+        assert!(rebuilt > 0, "the falling net rebuilds its list");
+        assert_eq!(cs.rebuilds_per_step, rebuilt as f64 / 400.0);
+        assert!(cs.share > 0.0 && cs.share < 1.0, "{cs:?}");
+        // Without self-collision there is no share to report.
+        let goal = GoalSim::new(&Scene::builtin("goal").unwrap()).unwrap();
+        assert!(collision_share(&goal, Some((0, 0)), per_step).is_none());
     }
 }
