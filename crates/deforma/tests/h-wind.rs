@@ -377,9 +377,11 @@ fn a_pinned_top_net_in_a_steady_wind_settles_at_the_balance_angle() {
     }
 }
 
-/// Runs a built-in scene for `steps` and returns its state's bits and the energy budget's.
-fn scene_bits(name: &str, steps: u64) -> Vec<u64> {
-    let scene = Scene::builtin(name).unwrap();
+/// Runs a built-in scene with overrides for `steps` and returns its state's bits and the
+/// energy budget's.
+fn scene_bits(name: &str, overrides: &[&str], steps: u64) -> Vec<u64> {
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    let scene = Scene::from_toml_with(Scene::builtin_text(name).unwrap(), &o).unwrap();
     let mut sim = GoalSim::new(&scene).unwrap();
     let mut out = Vec::new();
     for _ in 0..steps {
@@ -412,11 +414,28 @@ fn flag_and_drape_are_bit_identical_at_any_thread_count() {
             .build()
             .unwrap()
     };
-    for name in ["flag", "drape"] {
-        let a = pool(1).install(|| scene_bits(name, 600));
-        let b = pool(4).install(|| scene_bits(name, 600));
-        assert!(a == b, "{name}: results differ between 1 and 4 threads");
-        assert_eq!(a, scene_bits(name, 600), "{name}: twice");
+    // The scenes as they are, and nets above the parallel threshold (8192 particles), so the
+    // fused sweep runs in bands around the terms' prepared forces.
+    let big_drape = [
+        "net.nodes=[121,121]",
+        "net.spacing=[2,2]",
+        "net.thickness=1",
+    ];
+    let big_flag = ["net.nodes=[150,100]", "net.spacing=[2,2]"];
+    let cases: [(&str, &[&str], u64); 4] = [
+        ("flag", &[], 600),
+        ("drape", &[], 600),
+        ("flag", &big_flag, 60),
+        ("drape", &big_drape, 60),
+    ];
+    for (name, o, steps) in cases {
+        let a = pool(1).install(|| scene_bits(name, o, steps));
+        let b = pool(4).install(|| scene_bits(name, o, steps));
+        assert!(
+            a == b,
+            "{name} {o:?}: results differ between 1 and 4 threads"
+        );
+        assert_eq!(a, scene_bits(name, o, steps), "{name} {o:?}: twice");
     }
 }
 
