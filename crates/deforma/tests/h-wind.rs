@@ -492,4 +492,11 @@ fn bad_wind_and_thickness_values_are_refused_by_name() {
     .unwrap_err()
     .to_string();
     assert!(e.contains("wind"), "{e}");
+    let e = Scene::from_toml_with(
+        Scene::builtin_text("calm-sea").unwrap(),
+        &["ball.fixed=true".to_string()],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("ball.fixed"), "{e}");
 }
