@@ -500,3 +500,43 @@ fn bad_wind_and_thickness_values_are_refused_by_name() {
     .to_string();
     assert!(e.contains("ball.fixed"), "{e}");
 }
+
+#[test]
+fn wind_and_self_collision_are_set_live_through_the_setters() {
+    let scene = Scene::builtin("flag").unwrap();
+    let mut sim = GoalSim::new(&scene).unwrap();
+    let cfg = sim.wind().unwrap();
+    assert_eq!(Some(&cfg), scene.wind.as_ref());
+    // A stronger wind, live: the next steps feel it (the net ends elsewhere than without).
+    let mut other = GoalSim::new(&scene).unwrap();
+    let strong = WindConfig {
+        velocity: [0.0, 0.0, -2000.0],
+        ..cfg.clone()
+    };
+    other.set_wind(Some(&strong)).unwrap();
+    assert_eq!(other.wind(), Some(strong));
+    sim.run(200).unwrap();
+    other.run(200).unwrap();
+    assert!(other.state().x[2][599] < sim.state().x[2][599] - 10.0);
+    // Refused by name, and taken away.
+    let bad = WindConfig {
+        gust_period: -1.0,
+        ..cfg
+    };
+    let e = other.set_wind(Some(&bad)).unwrap_err().to_string();
+    assert!(e.contains("wind.gust_period"), "{e}");
+    other.set_wind(None).unwrap();
+    assert_eq!(other.wind(), None);
+    // Self-collision on and off, its thickness checked against the spacing (10 × 10 here).
+    assert_eq!(other.self_collision(), None);
+    let e = other
+        .set_self_collision(Some(30.0))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("net.thickness"), "{e}");
+    other.set_self_collision(Some(2.0)).unwrap();
+    assert_eq!(other.self_collision(), Some(2.0));
+    other.run(10).unwrap();
+    other.set_self_collision(None).unwrap();
+    assert_eq!(other.self_collision(), None);
+}
