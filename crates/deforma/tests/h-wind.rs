@@ -540,3 +540,31 @@ fn wind_and_self_collision_are_set_live_through_the_setters() {
     other.set_self_collision(None).unwrap();
     assert_eq!(other.self_collision(), None);
 }
+
+#[test]
+fn particles_joined_by_a_spring_are_never_pushed_apart() {
+    // The drape's net squeezed in its plane to 0.4 of its size: its structural neighbours
+    // (spacing 6 -> 2.4) are closer than the thickness 3, the nearest particles not joined by
+    // a spring (13.4 -> 5.4) are not. Self-collision must leave the neighbours alone: no
+    // contact, no projection, the same motion as with self-collision off.
+    let squeeze = |sim: &mut GoalSim| {
+        sim.edit_state(|s| {
+            let n = s.x[0].len() - 1;
+            for a in 0..2 {
+                for p in 0..n {
+                    s.x[a][p] *= 0.4;
+                }
+            }
+        })
+    };
+    let (_, mut on) = drape(&["sim.substeps=1"]);
+    let (_, mut off) = drape(&["sim.substeps=1", "net.self_collision=false"]);
+    squeeze(&mut on);
+    squeeze(&mut off);
+    for _ in 0..5 {
+        on.step().unwrap();
+        off.step().unwrap();
+        assert_eq!(on.self_contacts(), 0);
+    }
+    assert_eq!(on.state().x, off.state().x);
+}
