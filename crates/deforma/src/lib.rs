@@ -25,6 +25,7 @@
 
 pub mod body;
 mod check;
+pub mod collide;
 pub mod contact;
 pub mod error;
 pub mod events;
@@ -42,6 +43,7 @@ pub mod study;
 pub mod term;
 pub mod view;
 pub mod waves;
+pub mod wind;
 
 pub use error::{SceneError, SimError};
 pub use goal::GoalSim;
