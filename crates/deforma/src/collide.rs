@@ -456,7 +456,7 @@ mod tests {
     #[test]
     fn a_pair_in_contact_is_pushed_apart_and_stores_its_overlap() {
         let mut c = SelfCollision::new(2.0, 50.0, 10, 30);
-        let mut x: Vec3s = std::array::from_fn(|_| vec![0.0; 30]);
+        let mut x = Vec3s::zeros(30);
         // Particles 0 and 25 (i 5, j 2: not neighbours), 1.5 apart along z.
         x[0][25] = 0.0;
         x[2][25] = 1.5;
@@ -467,8 +467,8 @@ mod tests {
         }
         c.refresh(&x);
         assert_eq!(c.pairs(), &[(0, 25)]);
-        let v: Vec3s = std::array::from_fn(|_| vec![0.0; 30]);
-        let mut f: Vec3s = std::array::from_fn(|_| vec![0.0; 30]);
+        let v = Vec3s::zeros(30);
+        let mut f = Vec3s::zeros(30);
         c.add_forces(&x, &v, 30, &mut f);
         assert_eq!((f[2][25], f[2][0]), (25.0, -25.0));
         assert!((c.energy(&x, 30) - 0.5 * 50.0 * 0.25).abs() < 1e-12);

@@ -20,7 +20,7 @@ impl Rng {
 }
 
 fn zeros(n: usize) -> Vec3s {
-    std::array::from_fn(|_| vec![0.0; n])
+    Vec3s::zeros(n)
 }
 
 #[test]
@@ -33,7 +33,7 @@ fn the_hash_finds_exactly_the_pairs_brute_force_finds() {
         for &(extent, radius) in &[(100.0, 5.0), (10.0, 3.0), (1000.0, 40.0), (50.0, 0.7)] {
             // Points in a box offset to negative coordinates, half of them in a tight cluster
             // (many per cell).
-            let x: Vec3s = std::array::from_fn(|_| {
+            let x: Vec3s = Vec3s::from_axes(std::array::from_fn(|_| {
                 (0..n)
                     .map(|p| {
                         let r = rng.next();
@@ -44,7 +44,7 @@ fn the_hash_finds_exactly_the_pairs_brute_force_finds() {
                         }
                     })
                     .collect()
-            });
+            }));
             let xs: [&[f64]; 3] = std::array::from_fn(|a| &x[a][..]);
             let nx = 13;
             let skip = |p: usize, q: usize| neighbours(p, q, nx);
@@ -225,12 +225,12 @@ fn wind(velocity: [f64; 3], drag: f64, lift: f64) -> Wind {
 /// A 2 × 2 net (one cell, two triangles), flat in z = 0, at velocity `v`; the total force on
 /// its four particles through add_forces, and the same through prepare + add_row.
 fn plate_force(w: &mut Wind, v: [f64; 3], tilt: f64) -> [f64; 3] {
-    let x: Vec3s = [
+    let x: Vec3s = Vec3s::from_axes([
         vec![0.0, 30.0, 0.0, 30.0],
         vec![0.0, 0.0, 20.0 * tilt.cos(), 20.0 * tilt.cos()],
         vec![0.0, 0.0, 20.0 * tilt.sin(), 20.0 * tilt.sin()],
-    ];
-    let vel: Vec3s = std::array::from_fn(|a| vec![v[a]; 4]);
+    ]);
+    let vel: Vec3s = Vec3s::from_axes(std::array::from_fn(|a| vec![v[a]; 4]));
     let mut f = zeros(4);
     assert_eq!(w.add_forces(&x, &vel, 4, &mut f), 0);
     w.prepare(&x, &vel);
@@ -244,7 +244,7 @@ fn plate_force(w: &mut Wind, v: [f64; 3], tilt: f64) -> [f64; 3] {
     w.add_row(&row, [&mut ax, &mut ay, &mut az], &mut ball);
     assert_eq!(
         (ax.to_vec(), ay.to_vec(), az.to_vec()),
-        (f[0].clone(), f[1].clone(), f[2].clone())
+        (f[0].to_vec(), f[1].to_vec(), f[2].to_vec())
     );
     assert_eq!(ball, [0.0; 3]);
     std::array::from_fn(|a| f[a].iter().sum())
