@@ -300,12 +300,13 @@ fn bench_counts_its_cells() {
         return;
     }
     let (code, tty) = on_terminal(&format!(
-        "{} bench --particles 3480,7860,62500 --layouts structural,shear --samples 10 > /dev/null",
+        "{} bench --particles 3480,7860,62500 --layouts structural,shear --samples 60 > /dev/null",
         bin()
     ));
     assert_eq!(code, 0, "{tty}");
     let drawn = states(&tty);
-    // The bench takes over a second here (about 2 s on a loaded 2-core machine); if it does
+    // The bench takes several seconds (60 samples a cell: about 5 s on a quiet 2-core machine,
+    // so its bar shows a cell under way past the first second); if it does
     // not, it draws nothing, which is right too.
     if let Some(last) = drawn.last() {
         assert!(last.starts_with("bench 100% 6/6 cells  "), "{drawn:#?}");
