@@ -44,7 +44,10 @@ def cargo_test(tests, no_run):
         cmd += ["--lib"] if t == "lib" else ["--test", t]
     if no_run:
         cmd.append("--no-run")
-    return subprocess.run(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    # Incremental compilation: a mutant changes one line of one crate, which then rebuilds in
+    # a fraction of a full release build (dependencies are never built incrementally).
+    env = dict(os.environ, CARGO_INCREMENTAL="1")
+    return subprocess.run(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env)
 
 
 def main(argv):
