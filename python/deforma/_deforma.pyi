@@ -1,7 +1,7 @@
 """Type stubs of deforma's native module (deforma._deforma); deforma re-exports every name."""
 
 from os import PathLike
-from typing import Any, Mapping, Optional, Union
+from typing import Any, Callable, Mapping, Optional, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -59,8 +59,12 @@ class Simulation:
     def __init__(self, scene: Scene) -> None: ...
     def step(self, n: int = 1) -> None:
         """Advance ``n`` steps with the GIL released; raises ``SimulationError`` on divergence."""
-    def run(self) -> dict[str, Any]:
-        """Step to the end of the scene's run; returns ``summary()``."""
+    def run(
+        self, progress: Callable[[dict[str, Any]], bool | None] | None = None
+    ) -> dict[str, Any]:
+        """Step to the end of the scene's run; returns ``summary()``. ``progress(info)`` is
+        called about every 50 ms and at the end (``step``, ``steps``, ``done``, ``total``,
+        ``time``, ``end_time``, ``fraction``); returning ``False`` stops the run there."""
     def summary(self) -> dict[str, Any]:
         """The dict ``deforma run NAME --json`` prints after as many steps."""
     def summary_json_text(self) -> str:

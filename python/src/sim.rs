@@ -60,11 +60,46 @@ impl Simulation {
 
     /// Steps `n` times with the GIL released, in stretches, checking for signals between.
     fn advance(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
+        self.advance_with(py, n, None).map(|_| ())
+    }
+
+    /// Steps `n` times as [`Simulation::advance`], calling `progress(info)` between slices (at
+    /// most every `SLICE`, and once at the end) with the GIL held; `progress` returning `False`
+    /// stops early. Returns whether every step was taken.
+    fn advance_with(
+        &mut self,
+        py: Python<'_>,
+        n: u64,
+        progress: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<bool> {
         if let Some(msg) = &self.failed {
             return Err(SimulationError::new_err(format!(
                 "this simulation stopped: {msg}; build a new Simulation"
             )));
         }
+        let (start, end) = (self.sim.steps(), self.sim.steps() + n);
+        let dt = self.sim.dt();
+        let report = |this: &Self, py: Python<'_>, cb: &Bound<'_, PyAny>| -> PyResult<bool> {
+            let d = pyo3::types::PyDict::new(py);
+            let step = this.sim.steps();
+            d.set_item("step", step)?;
+            d.set_item("steps", end)?;
+            d.set_item("done", step - start)?;
+            d.set_item("total", n)?;
+            d.set_item("time", this.sim.time())?;
+            d.set_item("end_time", end as f64 * dt)?;
+            d.set_item(
+                "fraction",
+                if n == 0 {
+                    1.0
+                } else {
+                    (step - start) as f64 / n as f64
+                },
+            )?;
+            // Only an explicit False stops (None, what most callbacks return, goes on).
+            let r = cb.call1((d,))?;
+            Ok(!matches!(r.extract::<bool>(), Ok(false)))
+        };
         let mut left = n;
         while left > 0 {
             let r = py.detach(|| self.stretch(left));
@@ -76,8 +111,18 @@ impl Simulation {
                 }
             }
             py.check_signals()?;
+            if let Some(cb) = progress {
+                if !report(self, py, cb)? {
+                    return Ok(false);
+                }
+            }
         }
-        Ok(())
+        if n == 0 {
+            if let Some(cb) = progress {
+                report(self, py, cb)?;
+            }
+        }
+        Ok(true)
     }
 
     /// Steps `n` times (at most `SLICE` of wall time), recording each step; how many it took.
@@ -185,10 +230,19 @@ impl Simulation {
     }
 
     /// Steps to the end of the scene's run (``scene.steps`` steps in all) and returns
-    /// ``summary()``.
-    fn run<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    /// ``summary()``. ``progress``, if given, is called with a dict (``step``, ``steps``,
+    /// ``done``, ``total``, ``time``, ``end_time``, ``fraction``) about every 50 ms and at the
+    /// end, between stretches of steps taken without the GIL; returning ``False`` stops the run
+    /// there (the summary is then the run so far). A tqdm bar:
+    /// ``bar = tqdm(total=1.0); sim.run(lambda p: bar.update(p["fraction"] - bar.n))``.
+    #[pyo3(signature = (progress = None))]
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        progress: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let left = self.scene.steps().saturating_sub(self.sim.steps());
-        self.advance(py, left)?;
+        self.advance_with(py, left, progress.as_ref())?;
         self.summary(py)
     }
 
