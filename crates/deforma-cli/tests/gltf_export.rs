@@ -165,6 +165,19 @@ pub fn validate(file: &Path) -> Option<(bool, String)> {
     Some((out.status.success(), text))
 }
 
+/// The Khronos validator finds nothing in `file`: no error, and not even a warning, an info or
+/// a hint (an unused accessor, say). Nothing is checked where the validator is missing and the
+/// run is not CI (see [`validate`]).
+fn assert_valid(file: &Path) {
+    if let Some((ok, report)) = validate(file) {
+        assert!(ok, "glTF-Validator found errors:\n{report}");
+        assert!(
+            report.contains("0 errors, 0 warnings, 0 infos, 0 hints"),
+            "{report}"
+        );
+    }
+}
+
 #[test]
 fn goal_glb_passes_the_validator_and_matches_the_run() {
     // 0.5 s at 30 frames/s: frame k at step round(k / (30 · 0.001)), k = 0..=15.
@@ -181,14 +194,7 @@ fn goal_glb_passes_the_validator_and_matches_the_run() {
         ],
     );
     let file = dir.join("scene.glb");
-    if let Some((ok, report)) = validate(&file) {
-        assert!(ok, "glTF-Validator found errors:\n{report}");
-        // Not even a warning, an info or a hint (an unused accessor, say).
-        assert!(
-            report.contains("0 errors, 0 warnings, 0 infos, 0 hints"),
-            "{report}"
-        );
-    }
+    assert_valid(&file);
     let glb = Glb::parse(&std::fs::read(&file).unwrap());
     let frames = 16;
     assert_eq!(glb.json["asset"]["version"], "2.0");
@@ -225,21 +231,7 @@ fn goal_glb_passes_the_validator_and_matches_the_run() {
     let targets = prim["targets"].as_array().unwrap();
     assert_eq!(targets.len(), frames - 1);
     // Spring ends in the simulator's order (families, then rows, then columns).
-    let mut ends = Vec::new();
-    {
-        let net = &states[0].net();
-        for (f, fam) in net.families.iter().enumerate() {
-            for j in 0..net.ny {
-                for i in 0..net.nx {
-                    if fam.is_alive(i, j) {
-                        let b = (j as isize + fam.dj) as usize * net.nx
-                            + (i as isize + fam.di) as usize;
-                        ends.push((f, i, j, j * net.nx + i, b));
-                    }
-                }
-            }
-        }
-    }
+    let ends = spring_ends(&states[0]);
     let mut collapsed = 0;
     for (k, st) in states.iter().enumerate() {
         let delta = if k == 0 {
@@ -360,13 +352,7 @@ fn sea_glb_passes_the_validator_and_matches_the_run() {
         &["gerstner-wave", "--duration", "0.5", "--fps", "20"],
     );
     let file = dir.join("scene.glb");
-    if let Some((ok, report)) = validate(&file) {
-        assert!(ok, "glTF-Validator found errors:\n{report}");
-        assert!(
-            report.contains("0 errors, 0 warnings, 0 infos, 0 hints"),
-            "{report}"
-        );
-    }
+    assert_valid(&file);
     let glb = Glb::parse(&std::fs::read(&file).unwrap());
     let frames = 11;
     assert_eq!(glb.json["asset"]["extras"]["frames"], frames);
@@ -621,13 +607,7 @@ fn goal_glb_draws_each_spring_as_a_tube_coloured_by_its_load() {
         ],
     );
     let file = dir.join("scene.glb");
-    if let Some((ok, report)) = validate(&file) {
-        assert!(ok, "glTF-Validator found errors:\n{report}");
-        assert!(
-            report.contains("0 errors, 0 warnings, 0 infos, 0 hints"),
-            "{report}"
-        );
-    }
+    assert_valid(&file);
     let glb = Glb::parse(&std::fs::read(&file).unwrap());
     let frames = 16;
     let scene = Scene::builtin("goal").unwrap();

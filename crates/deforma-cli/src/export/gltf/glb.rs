@@ -717,21 +717,10 @@ pub const SUN_INTENSITY: f64 = 3.0;
 
 /// The rotation (glTF x, y, z, w) of a node whose −z points from the sun (along −`SUN`).
 fn sun_rotation() -> [f64; 4] {
+    use crate::render::camera::{cross, normalize};
     let s = crate::render::paint::SUN;
-    let forward = [-s[0], -s[1], -s[2]];
-    let cross = |a: [f64; 3], b: [f64; 3]| {
-        [
-            a[1] * b[2] - a[2] * b[1],
-            a[2] * b[0] - a[0] * b[2],
-            a[0] * b[1] - a[1] * b[0],
-        ]
-    };
-    let unit = |v: [f64; 3]| {
-        let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-        v.map(|x| x / n)
-    };
-    let forward = unit(forward);
-    let right = unit(cross(forward, [0.0, 1.0, 0.0]));
+    let forward = normalize([-s[0], -s[1], -s[2]]);
+    let right = normalize(cross(forward, [0.0, 1.0, 0.0]));
     let up = cross(right, forward);
     super::look_rotation(right, up, forward)
 }

@@ -428,11 +428,7 @@ pub fn tube_vertices(a: [f64; 3], b: [f64; 3], r: f64) -> [[f64; 3]; 2 * TUBE_SI
     }
     let e = d.map(|v| v / l);
     let u = across(d);
-    let w = [
-        e[1] * u[2] - e[2] * u[1],
-        e[2] * u[0] - e[0] * u[2],
-        e[0] * u[1] - e[1] * u[0],
-    ];
+    let w = crate::render::camera::cross(e, u);
     let mut out = [[0.0; 3]; 2 * TUBE_SIDES];
     for k in 0..TUBE_SIDES {
         let t = k as f64 * std::f64::consts::TAU / TUBE_SIDES as f64;
