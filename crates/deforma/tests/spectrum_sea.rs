@@ -313,27 +313,27 @@ fn parseval_the_field_energy_is_the_sum_over_modes() {
     }
 }
 
-#[test]
-fn the_fft_surface_is_the_sum_of_its_modes() {
-    // A small grid whose every mode the point queries keep: the FFT's positions, normals and
-    // Jacobian at the grid points against the direct sum of the modes there.
+/// The FFT's positions, normals and Jacobian at every grid point of an `n` grid against the
+/// direct sum of the modes there (a grid small enough that the point queries keep every
+/// mode), at time t; positions within `tol` Hs, normals and Jacobian within `tol` × 10.
+fn fft_against_modes(n: [usize; 2], choppiness: f64, t: f64, tol: f64) {
     let s = spectrum(SpectrumKind::PiersonMoskowitz);
     let size = 6.0 * TAU / s.peak_wavenumber();
-    let n = 24;
-    let sea = Arc::new(SpectralSea::new(s, [n, n], [size, size], 1.3, 9));
+    let size = [size, size * n[1] as f64 / n[0] as f64];
+    let sea = Arc::new(SpectralSea::new(s, n, size, choppiness, 9));
     assert_eq!(
         sea.point_dropped,
         0.0,
         "all {} modes kept",
         sea.point_modes.len()
     );
-    let t = 7.25;
     let map = surface(&sea, t);
     let scale = 4.0 * sea.m0.sqrt();
     let mut worst: f64 = 0.0;
-    for k in 0..=n {
-        for i in 0..=n {
-            let p = k * (n + 1) + i;
+    let case = format!("grid {n:?}, choppiness {choppiness}, t = {t}");
+    for k in 0..=n[1] {
+        for i in 0..=n[0] {
+            let p = k * (n[0] + 1) + i;
             let [x, z] = map.rest_point(i, k);
             let d = sea.displacement(x, z, t);
             let got = map.position(p);
@@ -346,16 +346,49 @@ fn the_fft_surface_is_the_sum_of_its_modes() {
             sea.add_partials(x, z, t, &mut dx, &mut dz);
             let nrm = normal_from_partials(dx, dz);
             for a in 0..3 {
-                assert!((map.normal[a][p] - nrm[a]).abs() < 1e-9, "normal at {p}");
+                let e = (map.normal[a][p] - nrm[a]).abs();
+                assert!(e < 10.0 * tol, "{case}: normal at {p} off by {e:e}");
             }
             let jac = dx[0] * dz[2] - dz[0] * dx[2];
-            assert!((map.jacobian[p] - jac).abs() < 1e-9, "Jacobian at {p}");
+            let e = (map.jacobian[p] - jac).abs();
+            assert!(e < 10.0 * tol, "{case}: Jacobian at {p} off by {e:e}");
         }
     }
-    assert!(worst < 1e-10, "positions differ by {worst} Hs");
-    // The tile closes: the last column repeats the first one period on.
-    assert!((map.pos[1][n] - map.pos[1][0]).abs() < 1e-9 * scale);
-    assert!((map.pos[0][n] - map.pos[0][0] - size).abs() < 1e-9 * size);
+    assert!(worst < tol, "{case}: positions differ by {worst:e} Hs");
+    // The tile closes: the last column repeats the first one period on, and the last row.
+    let last = n[1] * (n[0] + 1);
+    assert!((map.pos[1][n[0]] - map.pos[1][0]).abs() < 1e-9 * scale);
+    assert!((map.pos[0][n[0]] - map.pos[0][0] - size[0]).abs() < 1e-9 * size[0]);
+    assert!((map.pos[1][last + 3] - map.pos[1][3]).abs() < 1e-9 * scale);
+    assert!((map.pos[2][last] - map.pos[2][0] - size[1]).abs() < 1e-9 * size[1]);
+}
+
+#[test]
+fn the_fft_surface_is_the_sum_of_its_modes() {
+    // Square and not, even and odd sides (odd: no Nyquist row), with and without the choppy
+    // displacement (four FFTs or two).
+    for (n, chop) in [
+        ([24, 24], 1.3),
+        ([17, 30], 1.3),
+        ([31, 9], 0.8),
+        ([20, 13], 0.0),
+    ] {
+        fft_against_modes(n, chop, 7.25, 1e-10);
+    }
+}
+
+#[test]
+fn the_fft_surface_is_the_sum_of_its_modes_late_in_time() {
+    // ω t past 1e5 for the fastest mode, where the synthesis leaves its own sin/cos for the
+    // standard library's. Both sides round each phase ω t to its last bit, 2.2e-16 ω t, so
+    // the sum of the modes may differ by that times Σ A (over four of Hs's scale).
+    let s = spectrum(SpectrumKind::PiersonMoskowitz);
+    let size = 6.0 * TAU / s.peak_wavenumber();
+    let sea = SpectralSea::new(s, [24, 24], [size, size], 1.3, 9);
+    let w_max = sea.point_modes.iter().fold(0.0f64, |a, m| a.max(m.omega));
+    let t = 3.0e5 / w_max;
+    let tol = 1e-10 + 4.0 * 2.2e-16 * 3.0e5 * sea.amplitude_sum() / (4.0 * sea.m0.sqrt());
+    fft_against_modes([24, 24], 1.3, t, tol);
 }
 
 #[test]

@@ -4,7 +4,7 @@
 //! error about 3e-16, measured against sqrt and division), so the loop never waits on the
 //! divider. A row's last `len % 8` springs take the portable loop; which springs those are
 //! depends on the row alone, so every spring is computed the same way whatever the band cut.
-//! (The one `unsafe` of the workspace: vector loads and stores of bounds-checked 8-element
+//! (One of the workspace's two `unsafe` modules, with `waves::stream`: vector loads and stores of bounds-checked 8-element
 //! slices, and intrinsics in a module built only for AVX-512F targets.)
 #![allow(unsafe_code)]
 

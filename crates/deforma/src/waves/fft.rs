@@ -18,9 +18,15 @@
 //! which have no partner −k on the grid) are zero.
 //!
 //! The eight real fields (η, ηx, ηz, Dx, Dz, Dxx, Dzz, Dxz) go through four complex FFTs, two
-//! real fields in each (the inverse FFT of â + i b̂ is a + i b when a and b are real). Each 2-D
-//! FFT is a pass of 1-D FFTs along z, a blocked transpose and a pass along x, both passes split
-//! over rows in parallel (rustfft).
+//! real fields in each (the inverse FFT of â + i b̂ is a + i b when a and b are real). The
+//! 2-D FFTs (rustfft's 1-D FFTs along z, then along x) take two passes over memory, each
+//! split over rows in parallel ([`SpectralField::synthesize`]): the spectra of a row and of
+//! its partner row −k (one e^{iωt} for both: ĥ(−k) = conj ĥ(k)) made and transformed along z
+//! while in cache; then, per block of rows of constant z, the columns gathered, transformed
+//! along x and turned into the nodes' positions, normals and Jacobian. The phases' sin and
+//! cos are `waves::trig`'s (inlined and branch-free, within 4e-16 of the standard library's), and
+//! the intermediate spectra move with `waves::stream`'s cache hints. The same values as
+//! the direct sum of the modes, to rounding (tested).
 
 use std::f64::consts::TAU;
 use std::sync::Arc;
@@ -31,6 +37,7 @@ use rustfft::{Fft, FftPlanner};
 
 use super::preset::SplitMix64;
 use super::spectrum::{dispersion, Spectrum};
+use super::{stream, trig};
 
 /// Most modes a point query sums: the strongest (see [`SpectralSea::point_modes`]); a grid
 /// with fewer modes has all of them summed.
@@ -71,6 +78,8 @@ pub struct SpectralSea {
     h0: Vec<Complex64>,
     h0m: Vec<Complex64>,
     omega: Vec<f64>,
+    /// The largest ω.
+    omega_max: f64,
     kx: Vec<f64>,
     kz: Vec<f64>,
     /// The strongest modes, strongest first, for point queries.
@@ -187,6 +196,7 @@ impl SpectralSea {
             energy,
             h0,
             h0m,
+            omega_max: omega.iter().fold(0.0, |a: f64, &b| a.max(b)),
             omega,
             kx,
             kz,
@@ -323,10 +333,9 @@ pub struct SpectralField {
     pub sea: Arc<SpectralSea>,
     plan_x: Arc<dyn Fft<f64>>,
     plan_z: Arc<dyn Fft<f64>>,
-    /// Spectra, index `ix * Nz + iz`.
-    spec: [Vec<Complex64>; 4],
-    /// Fields, index `iz * Nx + ix` (after the transpose).
-    grid: [Vec<Complex64>; 4],
+    /// The packed spectra after the pass along z, the `used` fields (4 with the choppy
+    /// displacement, 2 without) of each node side by side: index `(ix * Nz + iz) * used + f`.
+    spec: Vec<Complex64>,
 }
 
 impl std::fmt::Debug for SpectralField {
@@ -348,8 +357,35 @@ pub struct FieldOut<'a> {
     pub jacobian: &'a mut Vec<f64>,
 }
 
-/// Rows of the transpose per task.
-const TBLOCK: usize = 8;
+/// How many rows of the spectrum ahead pass 2's gather prefetches (measured: 4 to 8 alike,
+/// 16 slower).
+const PREFETCH: usize = 8;
+
+/// Packed fields per FFT row.
+const FIELDS: usize = 4;
+
+/// Output rows (constant z) per task of the pass along x: the task's columns of the four
+/// fields (`ZBLOCK × 4 × Nx` values, 512 KiB at Nx = 1024) stay in the core's cache from the
+/// gather through the FFT to the positions and normals.
+const ZBLOCK: usize = 8;
+
+/// The four packed fields' spectra of one mode, from its ĥ, k and λ:
+/// (η, ηx), (ηz, Dx), (Dz, Dxx), (Dzz, Dxz), each pair â + i b̂ (see the module's docs).
+#[inline(always)]
+fn packed(h: Complex64, kx: f64, kz: f64, lam: f64) -> [Complex64; FIELDS] {
+    let k = (kx * kx + kz * kz).sqrt();
+    let ik = |f: f64| Complex64::new(-f * h.im, f * h.re); // i f h
+                                                           // (η, ηx): h + i (i kx h) = (1 − kx) h
+    let a = h * (1.0 - kx);
+    let kk = if k > 0.0 { lam / k } else { 0.0 };
+    // (ηz, Dx): i kz h + i (i λ kx / k h)
+    let b = ik(kz) - h * (kk * kx);
+    // (Dz, Dxx): i λ kz / k h + i (−λ kx² / k h)
+    let c = ik(kk * kz) + ik(-kk * kx * kx);
+    // (Dzz, Dxz): −λ kz² / k h + i (−λ kx kz / k h)
+    let d = h * (-kk * kz * kz) + ik(-kk * kx * kz);
+    [a, b, c, d]
+}
 
 impl SpectralField {
     /// Plans the FFTs of `sea`.
@@ -358,144 +394,273 @@ impl SpectralField {
         let mut planner = FftPlanner::new();
         let plan_x = planner.plan_fft_inverse(nx);
         let plan_z = planner.plan_fft_inverse(nz);
-        let zero = Complex64::new(0.0, 0.0);
-        let buf = || vec![zero; nx * nz];
+        let used = if sea.choppiness != 0.0 { 4 } else { 2 };
         SpectralField {
             sea,
             plan_x,
             plan_z,
-            spec: [buf(), buf(), buf(), buf()],
-            grid: [buf(), buf(), buf(), buf()],
+            spec: vec![Complex64::new(0.0, 0.0); used * nx * nz],
         }
     }
 
     /// The fields at time t onto the map's arrays (the last row and column repeat the first,
     /// one period on: the tile closes). Returns the lowest and highest height.
+    ///
+    /// Two passes over memory: (1) for each row ix of the spectrum together with its
+    /// partner −ix, ĥ(k, t) (one e^{iωt} per pair of modes k, −k: ĥ(−k) = conj ĥ(k)), the
+    /// packed fields and their FFTs along z, while the rows are in cache; (2) for each block
+    /// of `ZBLOCK` (8) rows of constant z, the columns gathered (the transpose), their FFTs
+    /// along x, and the nodes' positions, normals and Jacobian.
     pub fn synthesize(&mut self, t: f64, out: FieldOut<'_>) -> (f64, f64) {
+        let used = if self.sea.choppiness != 0.0 { 4 } else { 2 };
+        self.spectra_along_z(t, used);
+        self.along_x_to_nodes(used, out)
+    }
+
+    /// Pass 1: the packed spectra at t and their FFTs along z, into `spec` interleaved
+    /// (index `(ix * Nz + iz) * used + f`) so that pass 2 reads a whole cache line per node.
+    /// Each step is a loop over a row that vectorises: ĥ of the row, the fields of the row
+    /// and of its partner row, the FFTs, the interleaving.
+    fn spectra_along_z(&mut self, t: f64, used: usize) {
         let sea = &*self.sea;
         let [nx, nz] = sea.n;
-        let lam = sea.choppiness;
-        let chop = lam != 0.0;
-        let used = if chop { 4 } else { 2 };
-        // 1. The spectra at t, one e^{iωt} per mode.
-        {
-            let [s0, s1, s2, s3] = &mut self.spec;
-            let fill = |(ix, (((a, b), c), d)): (usize, SpecRow<'_>)| {
-                let kx = sea.kx[ix];
-                for iz in 0..nz {
-                    let p = ix * nz + iz;
-                    let (s, co) = (sea.omega[p] * t).sin_cos();
-                    let h0 = sea.h0[p];
-                    let hm = sea.h0m[p];
-                    // h = h0 (co − i s) + hm (co + i s)
-                    let h = Complex64::new(
-                        (h0.re + hm.re) * co + (h0.im - hm.im) * s,
-                        (h0.im + hm.im) * co - (h0.re - hm.re) * s,
-                    );
-                    let kz = sea.kz[iz];
-                    let k = kx.hypot(kz);
-                    let ik = |f: f64| Complex64::new(-f * h.im, f * h.re); // i f h
-                                                                           // (η, ηx): h + i (i kx h) = (1 − kx) h
-                    a[iz] = h * (1.0 - kx);
-                    // (ηz, Dx): i kz h + i (i λ kx / k h)
-                    let (dxk, dzk) = if k > 0.0 {
-                        (lam * kx / k, lam * kz / k)
-                    } else {
-                        (0.0, 0.0)
-                    };
-                    b[iz] = ik(kz) - h * dxk;
-                    if chop {
-                        // (Dz, Dxx): i λ kz / k h + i (−λ kx² / k h)
-                        let kk = if k > 0.0 { lam / k } else { 0.0 };
-                        c[iz] = ik(dzk) + ik(-kk * kx * kx);
-                        // (Dzz, Dxz): −λ kz² / k h + i (−λ kx kz / k h)
-                        d[iz] = h * (-kk * kz * kz) + ik(-kk * kx * kz);
-                    }
-                }
-            };
-            s0.par_chunks_mut(nz)
-                .zip(s1.par_chunks_mut(nz))
-                .zip(s2.par_chunks_mut(nz))
-                .zip(s3.par_chunks_mut(nz))
-                .enumerate()
-                .with_min_len(8)
-                .for_each(fill);
-        }
-        // 2. The 2-D inverse FFTs: along z, transpose, along x.
-        for b in 0..used {
-            fft_rows(&self.plan_z, &mut self.spec[b], nz);
-            transpose(&self.spec[b], &mut self.grid[b], nx, nz);
-            fft_rows(&self.plan_x, &mut self.grid[b], nx);
-        }
-        // 3. Positions, normals, Jacobian, on the (Nx + 1) × (Nz + 1) closed tile.
-        let g = &self.grid;
+        let w = used * nz;
+        let plan = &self.plan_z;
+        let scratch = plan.get_inplace_scratch_len();
+        let zero = Complex64::new(0.0, 0.0);
+        // Every phase ωt within the fast sin/cos's domain (t below 1e5 / ω_max: hours of
+        // simulated time for any sea), else the standard library's.
+        let fast = sea.omega_max * t.abs() <= trig::FAST_LIMIT;
+        let finish = |local: &mut [Complex64], row: &mut [Complex64], s: &mut [Complex64]| {
+            plan.process_with_scratch(local, s);
+            stream::interleave(local, row, nz, used);
+        };
+        let new_task = || Pass1 {
+            local: vec![zero; 2 * w],
+            h: [(); 4].map(|_| vec![0.0; nz]),
+            fft: vec![zero; scratch],
+        };
+        // Row ix and its partner (Nx − ix) % Nx: mode (ix, iz) and mode −k at
+        // ((Nx − ix) % Nx, (Nz − iz) % Nz) share one ĥ: ĥ(−k) = conj ĥ(k), and
+        // kz((Nz − iz) % Nz) = −kz(iz). Row 0 is its own partner (computed whole); the
+        // Nyquist row (ix = Nx / 2, Nx even) holds no mode and stays zero.
+        let (lower, upper) = self.spec.split_at_mut(nx.div_ceil(2) * w);
+        let (row0, lower) = lower.split_at_mut(w);
+        rayon::join(
+            || {
+                let mut task = new_task();
+                let [hr, hi, _, _] = &mut task.h;
+                h_row(sea, 0, t, fast, hr, hi);
+                let la = &mut task.local[..w];
+                fields_row(hr, hi, sea.kx[0], &sea.kz, sea.choppiness, used, la);
+                finish(la, row0, &mut task.fft);
+            },
+            || {
+                lower
+                    .par_chunks_mut(w)
+                    .zip(upper.par_rchunks_mut(w))
+                    .enumerate()
+                    .with_min_len(4)
+                    .for_each_init(new_task, |task, (i, (a, b))| {
+                        let ix = i + 1;
+                        let (kx, lam) = (sea.kx[ix], sea.choppiness);
+                        let [hr, hi, br, bi] = &mut task.h;
+                        h_row(sea, ix * nz, t, fast, hr, hi);
+                        // The partner row's ĥ: conj ĥ at (Nz − jz) % Nz.
+                        br[0] = hr[0];
+                        bi[0] = -hi[0];
+                        for (((r, i), &hr), &hi) in br[1..]
+                            .iter_mut()
+                            .zip(&mut bi[1..])
+                            .zip(hr[1..].iter().rev())
+                            .zip(hi[1..].iter().rev())
+                        {
+                            *r = hr;
+                            *i = -hi;
+                        }
+                        let (la, lb) = task.local.split_at_mut(w);
+                        fields_row(hr, hi, kx, &sea.kz, lam, used, la);
+                        fields_row(br, bi, -kx, &sea.kz, lam, used, lb);
+                        finish(la, a, &mut task.fft);
+                        finish(lb, b, &mut task.fft);
+                    });
+            },
+        );
+    }
+
+    /// Pass 2: per block of rows of constant z, the columns of `spec` gathered, their FFTs
+    /// along x, and the nodes on the (Nx + 1) × (Nz + 1) closed tile.
+    fn along_x_to_nodes(&self, used: usize, out: FieldOut<'_>) -> (f64, f64) {
+        let sea = &*self.sea;
+        let [nx, nz] = sea.n;
+        let chop = used == 4;
         let (mx, mz) = (nx + 1, nz + 1);
         let [lx, lz] = sea.size;
         let (dx, dz) = (lx / nx as f64, lz / nz as f64);
+        let spec = &self.spec;
+        let plan = &self.plan_x;
+        let scratch = plan.get_inplace_scratch_len();
+        // The gathered rows one cache line longer than Nx: at a power-of-two stride the
+        // column writes of a gather would all fall in one set of the L1 cache.
+        let stride = nx + 4;
         let [px, py, pz] = out.pos;
         let [qx, qy, qz] = out.normal;
-        let row = |(k, ((((((px, py), pz), qx), qy), qz), jj)): OutRow<'_>| {
-            let zs = k % nz;
-            let z = -0.5 * lz + k as f64 * dz;
-            let mut lo = f64::INFINITY;
-            let mut hi = f64::NEG_INFINITY;
-            for i in 0..mx {
-                let p = zs * nx + i % nx;
-                let x = -0.5 * lx + i as f64 * dx;
-                let (eta, ex) = (g[0][p].re, g[0][p].im);
-                let (ez, ddx) = (g[1][p].re, if chop { g[1][p].im } else { 0.0 });
-                let (ddz, dxx, dzz, dxz) = if chop {
-                    (g[2][p].re, g[2][p].im, g[3][p].re, g[3][p].im)
-                } else {
-                    (0.0, 0.0, 0.0, 0.0)
-                };
-                px[i] = x + ddx;
-                py[i] = eta;
-                pz[i] = z + ddz;
-                lo = lo.min(eta);
-                hi = hi.max(eta);
-                // ∂P/∂x = (1 + Dxx, ηx, Dxz), ∂P/∂z = (Dxz, ηz, 1 + Dzz); n = ∂P/∂z × ∂P/∂x.
-                let (a, c) = (1.0 + dxx, 1.0 + dzz);
-                let n = [ez * dxz - c * ex, c * a - dxz * dxz, dxz * ex - ez * a];
-                let l = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
-                if l > 0.0 && l.is_finite() {
-                    qx[i] = n[0] / l;
-                    qy[i] = n[1] / l;
-                    qz[i] = n[2] / l;
-                } else {
-                    qx[i] = 0.0;
-                    qy[i] = 1.0;
-                    qz[i] = 0.0;
+        let block =
+            |(buf, s): &mut (Vec<Complex64>, Vec<Complex64>),
+             (b, ((((((px, py), pz), qx), qy), qz), jj)): OutBlock<'_>| {
+                let k0 = b * ZBLOCK;
+                let nb = px.len() / mx;
+                // buf[(f * nb + r) * stride + ix] = field f at (ix, z of row k0 + r); the closing
+                // row k = Nz is row 0 again.
+                let zs: [usize; ZBLOCK] = std::array::from_fn(|r| (k0 + r) % nz);
+                for (ix, row) in spec.chunks_exact(used * nz).enumerate() {
+                    // The rows a few ix on (a thousand strided runs: the hardware does not).
+                    let ahead = (ix + PREFETCH) * used * nz + zs[0] * used;
+                    stream::prefetch(spec, ahead, ahead + nb * used);
+                    for (r, &z) in zs[..nb].iter().enumerate() {
+                        for (f, v) in row[z * used..(z + 1) * used].iter().enumerate() {
+                            buf[(f * nb + r) * stride + ix] = *v;
+                        }
+                    }
                 }
-                jj[i] = a * c - dxz * dxz;
-            }
-            (lo, hi)
-        };
+                for row in buf.chunks_exact_mut(stride).take(used * nb) {
+                    plan.process_with_scratch(&mut row[..nx], s);
+                }
+                let g = &*buf;
+                let mut lo = f64::INFINITY;
+                let mut hi = f64::NEG_INFINITY;
+                for r in 0..nb {
+                    let z = -0.5 * lz + (k0 + r) as f64 * dz;
+                    let at = |f: usize, i: usize| g[(f * nb + r) * stride + i];
+                    for i in 0..mx {
+                        let o = r * mx + i;
+                        let x = -0.5 * lx + i as f64 * dx;
+                        let i = if i == nx { 0 } else { i }; // the closing column
+                        let (h, v) = (at(0, i), at(1, i));
+                        let (eta, ex, ez) = (h.re, h.im, v.re);
+                        let (ddx, ddz, dxx, dzz, dxz) = if chop {
+                            let (c, d) = (at(2, i), at(3, i));
+                            (v.im, c.re, c.im, d.re, d.im)
+                        } else {
+                            (0.0, 0.0, 0.0, 0.0, 0.0)
+                        };
+                        px[o] = x + ddx;
+                        py[o] = eta;
+                        pz[o] = z + ddz;
+                        lo = lo.min(eta);
+                        hi = hi.max(eta);
+                        // ∂P/∂x = (1 + Dxx, ηx, Dxz), ∂P/∂z = (Dxz, ηz, 1 + Dzz); n = ∂P/∂z × ∂P/∂x.
+                        let (a, c) = (1.0 + dxx, 1.0 + dzz);
+                        let n = [ez * dxz - c * ex, c * a - dxz * dxz, dxz * ex - ez * a];
+                        let l = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+                        if l > 0.0 && l.is_finite() {
+                            qx[o] = n[0] / l;
+                            qy[o] = n[1] / l;
+                            qz[o] = n[2] / l;
+                        } else {
+                            qx[o] = 0.0;
+                            qy[o] = 1.0;
+                            qz[o] = 0.0;
+                        }
+                        jj[o] = a * c - dxz * dxz;
+                    }
+                }
+                (lo, hi)
+            };
         let join = |a: (f64, f64), b: (f64, f64)| (a.0.min(b.0), a.1.max(b.1));
-        px.par_chunks_mut(mx)
-            .zip(py.par_chunks_mut(mx))
-            .zip(pz.par_chunks_mut(mx))
-            .zip(qx.par_chunks_mut(mx))
-            .zip(qy.par_chunks_mut(mx))
-            .zip(qz.par_chunks_mut(mx))
-            .zip(out.jacobian.par_chunks_mut(mx))
-            .take(mz)
+        let rows = ZBLOCK * mx;
+        let zero = Complex64::new(0.0, 0.0);
+        px[..mx * mz]
+            .par_chunks_mut(rows)
+            .zip(py.par_chunks_mut(rows))
+            .zip(pz.par_chunks_mut(rows))
+            .zip(qx.par_chunks_mut(rows))
+            .zip(qy.par_chunks_mut(rows))
+            .zip(qz.par_chunks_mut(rows))
+            .zip(out.jacobian.par_chunks_mut(rows))
             .enumerate()
-            .with_min_len(4)
-            .map(row)
+            .map_init(
+                || (vec![zero; FIELDS * ZBLOCK * stride], vec![zero; scratch]),
+                block,
+            )
             .reduce(|| (f64::INFINITY, f64::NEG_INFINITY), join)
     }
 }
 
-type SpecRow<'a> = (
-    (
-        (&'a mut [Complex64], &'a mut [Complex64]),
-        &'a mut [Complex64],
-    ),
-    &'a mut [Complex64],
-);
+/// One task's working rows in pass 1.
+struct Pass1 {
+    /// The fields of a row and of its partner, field-major (`f * Nz + iz`).
+    local: Vec<Complex64>,
+    /// ĥ's real and imaginary parts along the row, then along the partner row.
+    h: [Vec<f64>; 4],
+    /// The FFT's scratch.
+    fft: Vec<Complex64>,
+}
 
-type OutRow<'a> = (
+/// ĥ(k, t) along the row of the spectrum that starts at grid index `p0`, into `hr`, `hi`.
+#[inline(always)]
+fn h_row(sea: &SpectralSea, p0: usize, t: f64, fast: bool, hr: &mut [f64], hi: &mut [f64]) {
+    let n = hr.len();
+    let (om, h0, hm) = (
+        &sea.omega[p0..p0 + n],
+        &sea.h0[p0..p0 + n],
+        &sea.h0m[p0..p0 + n],
+    );
+    if fast {
+        h_row_with(trig::sin_cos, t, (om, h0, hm), hr, hi);
+    } else {
+        h_row_with(f64::sin_cos, t, (om, h0, hm), hr, hi);
+    }
+}
+
+/// [`h_row`] with the sin/cos `sc` (generic, so it is inlined into the loop).
+#[inline(always)]
+fn h_row_with(
+    sc: impl Fn(f64) -> (f64, f64),
+    t: f64,
+    (om, h0, hm): (&[f64], &[Complex64], &[Complex64]),
+    hr: &mut [f64],
+    hi: &mut [f64],
+) {
+    for ((((r, i), &w), a), b) in hr.iter_mut().zip(hi).zip(om).zip(h0).zip(hm) {
+        let (s, c) = sc(w * t);
+        // h = h0 (c − i s) + hm (c + i s)
+        *r = (a.re + b.re) * c + (a.im - b.im) * s;
+        *i = (a.im + b.im) * c - (a.re - b.re) * s;
+    }
+}
+
+/// The packed fields of one row of modes (ĥ in `hr`, `hi`, wavenumbers kx and `kz`) into
+/// `local`, field-major.
+#[inline(always)]
+fn fields_row(
+    hr: &[f64],
+    hi: &[f64],
+    kx: f64,
+    kz: &[f64],
+    lam: f64,
+    used: usize,
+    local: &mut [Complex64],
+) {
+    let n = hr.len();
+    let (f01, f23) = local.split_at_mut(2 * n);
+    let (f0, f1) = f01.split_at_mut(n);
+    let modes = hr.iter().zip(hi).zip(kz);
+    if used == FIELDS {
+        let (f2, f3) = f23.split_at_mut(n);
+        for ((((a, b), c), d), ((&r, &i), &kz)) in f0.iter_mut().zip(f1).zip(f2).zip(f3).zip(modes)
+        {
+            [*a, *b, *c, *d] = packed(Complex64::new(r, i), kx, kz, lam);
+        }
+    } else {
+        for ((a, b), ((&r, &i), &kz)) in f0.iter_mut().zip(f1).zip(modes) {
+            let [pa, pb, _, _] = packed(Complex64::new(r, i), kx, kz, lam);
+            (*a, *b) = (pa, pb);
+        }
+    }
+}
+
+type OutBlock<'a> = (
     usize,
     (
         (
@@ -511,28 +676,3 @@ type OutRow<'a> = (
         &'a mut [f64],
     ),
 );
-
-/// 1-D FFTs of every row of `len` of `buf`, rows in parallel.
-fn fft_rows(plan: &Arc<dyn Fft<f64>>, buf: &mut [Complex64], len: usize) {
-    let scratch = plan.get_inplace_scratch_len();
-    buf.par_chunks_mut(len * TBLOCK).for_each_init(
-        || vec![Complex64::new(0.0, 0.0); scratch],
-        |s, rows| plan.process_with_scratch(rows, s),
-    );
-}
-
-/// `dst[z * nx + x] = src[x * nz + z]`, in blocks of [`TBLOCK`] rows of `dst` per task.
-fn transpose(src: &[Complex64], dst: &mut [Complex64], nx: usize, nz: usize) {
-    dst.par_chunks_mut(nx * TBLOCK)
-        .enumerate()
-        .for_each(|(b, rows)| {
-            let z0 = b * TBLOCK;
-            let nrows = rows.len() / nx;
-            for x in 0..nx {
-                let col = &src[x * nz + z0..x * nz + z0 + nrows];
-                for (r, v) in col.iter().enumerate() {
-                    rows[r * nx + x] = *v;
-                }
-            }
-        });
-}

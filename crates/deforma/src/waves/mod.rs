@@ -54,7 +54,9 @@ mod heightmap;
 pub mod preset;
 pub mod spectrum;
 mod spectrum_config;
+mod stream;
 mod surface;
+mod trig;
 mod wave;
 
 pub use ball::{
