@@ -88,12 +88,16 @@ pub struct CgReport {
 /// Buffers of the implicit integrator, kept between steps.
 #[derive(Debug, Clone, Default)]
 pub struct ImplicitEuler {
-    /// Per spring family, per source particle: `[ux, uy, uz, cI, cU]`, the block
-    /// `cI I + cU u uᵀ` (zero for dead or off-grid springs).
-    blocks: Vec<Vec<[f64; 5]>>,
+    /// Per spring family, the five components `[ux, uy, uz, cI, cU]` of the block
+    /// `cI I + cU u uᵀ`, each an array over source particles (zero for dead or off-grid
+    /// springs), so that `apply`'s row loops read them contiguously.
+    blocks: Vec<[Vec<f64>; 5]>,
     /// Per particle, the force list's blocks (see [`PointBlocks`]): to the ball (the contact
     /// springs) and to fixed points.
     points: PointBlocks,
+    /// The net's particles with a non-zero point block (`points`), ascending: the few that
+    /// `apply` visits for them.
+    active: Vec<usize>,
     /// Mass of each particle (0 for pinned ones), the ball last.
     mass: Vec<f64>,
     /// Jacobi preconditioner: the inverse diagonal of A (0 on pinned particles).
@@ -149,9 +153,11 @@ impl ImplicitEuler {
         debug_assert_eq!(n_all, n + 1);
         self.resize(n_all);
         if self.blocks.len() != sys.net.families.len()
-            || self.blocks.first().is_some_and(|b| b.len() != n)
+            || self.blocks.first().is_some_and(|b| b[0].len() != n)
         {
-            self.blocks = vec![vec![[0.0; 5]; n]; sys.net.families.len()];
+            self.blocks = (0..sys.net.families.len())
+                .map(|_| [(); 5].map(|_| vec![0.0; n]))
+                .collect();
         }
         for (m, &w) in self.mass.iter_mut().zip(sys.inv_mass) {
             *m = if w > 0.0 { 1.0 / w } else { 0.0 };
@@ -236,34 +242,47 @@ impl ImplicitEuler {
         let parallel = n >= PARALLEL_THRESHOLD;
         for (fam, blocks) in net.families.iter().zip(self.blocks.iter_mut()) {
             let (di, dj, rest) = (fam.di, fam.dj, fam.rest_length);
-            let row = |j: usize, out: &mut [[f64; 5]]| {
-                for (i, o) in out.iter_mut().enumerate() {
-                    *o = [0.0; 5];
-                    if !fam.is_alive(i, j) {
-                        continue;
+            let row = |j: usize, out: [&mut [f64]; 5]| {
+                let [o0, o1, o2, o3, o4] = out;
+                for i in 0..o0.len() {
+                    let mut o = [0.0; 5];
+                    if fam.is_alive(i, j) {
+                        let a = j * nx + i;
+                        let b = ((j as isize + dj) as usize) * nx + (i as isize + di) as usize;
+                        let d = [x[0][b] - x[0][a], x[1][b] - x[1][a], x[2][b] - x[2][a]];
+                        o = law.jacobian_block(d, rest, h);
                     }
-                    let a = j * nx + i;
-                    let b = ((j as isize + dj) as usize) * nx + (i as isize + di) as usize;
-                    let d = [x[0][b] - x[0][a], x[1][b] - x[1][a], x[2][b] - x[2][a]];
-                    *o = law.jacobian_block(d, rest, h);
+                    [o0[i], o1[i], o2[i], o3[i], o4[i]] = o;
                 }
             };
-            debug_assert_eq!(blocks.len(), nx * ny);
+            debug_assert_eq!(blocks[0].len(), nx * ny);
+            let [b0, b1, b2, b3, b4] = blocks;
             if parallel {
-                blocks
-                    .par_chunks_mut(nx)
+                b0.par_chunks_mut(nx)
+                    .zip(b1.par_chunks_mut(nx))
+                    .zip(b2.par_chunks_mut(nx))
+                    .zip(b3.par_chunks_mut(nx))
+                    .zip(b4.par_chunks_mut(nx))
                     .enumerate()
-                    .for_each(|(j, o)| row(j, o));
+                    .for_each(|(j, ((((a, b), c), d), e))| row(j, [a, b, c, d, e]));
             } else {
-                blocks
-                    .chunks_mut(nx)
+                b0.chunks_mut(nx)
+                    .zip(b1.chunks_mut(nx))
+                    .zip(b2.chunks_mut(nx))
+                    .zip(b3.chunks_mut(nx))
+                    .zip(b4.chunks_mut(nx))
                     .enumerate()
-                    .for_each(|(j, o)| row(j, o));
+                    .for_each(|(j, ((((a, b), c), d), e))| row(j, [a, b, c, d, e]));
             }
         }
         // The force list's blocks (the contact springs: h² k_c u uᵀ while one pushes).
         self.points.clear(n + 1);
         sys.forces.add_blocks(x, n, h, &mut self.points);
+        let live = |b: &[f64; 5]| b[3] != 0.0 || b[4] != 0.0;
+        self.active.clear();
+        self.active.extend(
+            (0..n).filter(|&a| live(&self.points.to_ball[a]) || live(&self.points.to_ground[a])),
+        );
         // Jacobi preconditioner: 1 / diag(A).
         let diag = |a: usize, out: &mut [f64; 3]| {
             *out = [0.0; 3];
@@ -271,7 +290,7 @@ impl ImplicitEuler {
                 return;
             }
             let mut dsum = [self.mass[a]; 3];
-            let mut add = |blk: &[f64]| {
+            let mut add = |blk: [f64; 5]| {
                 for ax in 0..3 {
                     dsum[ax] += blk[3] + blk[4] * blk[ax] * blk[ax];
                 }
@@ -289,17 +308,17 @@ impl ImplicitEuler {
                         } else {
                             qj as usize * nx + qi as usize
                         };
-                        add(&blocks[src]);
+                        add(blocks.each_ref().map(|c| c[src]));
                     }
                 }
-                add(&self.points.to_ball[a]);
-                add(&self.points.to_ground[a]);
+                add(self.points.to_ball[a]);
+                add(self.points.to_ground[a]);
             } else {
                 for cb in &self.points.to_ball[..n] {
-                    add(cb);
+                    add(*cb);
                 }
                 // A term holding the ball itself (a hand): its block to a fixed point.
-                add(&self.points.to_ground[n]);
+                add(self.points.to_ground[n]);
             }
             for ax in 0..3 {
                 out[ax] = 1.0 / dsum[ax];
@@ -335,67 +354,94 @@ impl ImplicitEuler {
         let (to_ball, to_ground) = (&self.points.to_ball, &self.points.to_ground);
         let mass = &self.mass;
         let pb = [p[0][n], p[1][n], p[2][n]];
+        // Row j of q: M p, then for each family the springs whose source end is in row j
+        // (to row j + dj) and those whose far end is (from row j − dj), as loops over the
+        // row's columns (each particle's terms in the same order as a loop over its own
+        // springs: family by family, source end first), then the force list's blocks.
         let row = |j: usize, ox: &mut [f64], oy: &mut [f64], oz: &mut [f64]| {
-            for i in 0..nx {
-                let a = j * nx + i;
-                let m = mass[a];
-                if m == 0.0 {
-                    ox[i] = 0.0;
-                    oy[i] = 0.0;
-                    oz[i] = 0.0;
+            let o = [ox, oy, oz];
+            let base = j * nx;
+            for ax in 0..3 {
+                for (q, (&m, &v)) in o[ax]
+                    .iter_mut()
+                    .zip(mass[base..base + nx].iter().zip(&p[ax][base..base + nx]))
+                {
+                    *q = m * v;
+                }
+            }
+            let [ox, oy, oz] = o;
+            for (fam, fb) in net.families.iter().zip(blocks) {
+                let (di, dj) = (fam.di, fam.dj);
+                // Source columns with a far end on the grid: c0..c1, far ends c0 + di...
+                let c0 = (-di).max(0) as usize;
+                let c1 = (nx as isize - di).min(nx as isize).max(0) as usize;
+                if c0 >= c1 {
                     continue;
                 }
-                let pa = [p[0][a], p[1][a], p[2][a]];
-                let mut acc = [m * pa[0], m * pa[1], m * pa[2]];
-                let mut add = |blk: &[f64; 5], q: usize| {
-                    let d = [pa[0] - p[0][q], pa[1] - p[1][q], pa[2] - p[2][q]];
-                    let s = blk[4] * (blk[0] * d[0] + blk[1] * d[1] + blk[2] * d[2]);
-                    acc[0] += blk[3] * d[0] + s * blk[0];
-                    acc[1] += blk[3] * d[1] + s * blk[1];
-                    acc[2] += blk[3] * d[2] + s * blk[2];
-                };
-                for (fam, fb) in net.families.iter().zip(blocks) {
-                    let (qi, qj) = (i as isize + fam.di, j as isize + fam.dj);
-                    if qi >= 0 && qj >= 0 && qi < nx as isize && qj < ny as isize {
-                        add(&fb[a], qj as usize * nx + qi as usize);
+                let len = c1 - c0;
+                let far = |c: usize| (c as isize + di) as usize;
+                for (end, other) in [(j as isize + dj, 1isize), (j as isize - dj, -1)] {
+                    if end < 0 || end >= ny as isize {
+                        continue;
                     }
-                    let (si, sj) = (i as isize - fam.di, j as isize - fam.dj);
-                    if si >= 0 && sj >= 0 && si < nx as isize && sj < ny as isize {
-                        let src = sj as usize * nx + si as usize;
-                        add(&fb[src], src);
+                    let end = end as usize;
+                    // This row's particles a (columns ca..) and the other ends q (columns
+                    // cq..); the block is the source end's.
+                    let (ca, cq, src) = if other == 1 {
+                        (c0, far(c0), base + c0)
+                    } else {
+                        (far(c0), c0, end * nx + c0)
+                    };
+                    let (a0, q0) = (base + ca, end * nx + cq);
+                    let pa = [
+                        &p[0][a0..a0 + len],
+                        &p[1][a0..a0 + len],
+                        &p[2][a0..a0 + len],
+                    ];
+                    let pq = [
+                        &p[0][q0..q0 + len],
+                        &p[1][q0..q0 + len],
+                        &p[2][q0..q0 + len],
+                    ];
+                    let blk: [&[f64]; 5] = std::array::from_fn(|k| &fb[k][src..src + len]);
+                    let out = (
+                        &mut ox[ca..ca + len],
+                        &mut oy[ca..ca + len],
+                        &mut oz[ca..ca + len],
+                    );
+                    for t in 0..len {
+                        let d = [
+                            pa[0][t] - pq[0][t],
+                            pa[1][t] - pq[1][t],
+                            pa[2][t] - pq[2][t],
+                        ];
+                        let s =
+                            blk[4][t] * (blk[0][t] * d[0] + blk[1][t] * d[1] + blk[2][t] * d[2]);
+                        out.0[t] += blk[3][t] * d[0] + s * blk[0][t];
+                        out.1[t] += blk[3][t] * d[1] + s * blk[1][t];
+                        out.2[t] += blk[3][t] * d[2] + s * blk[2][t];
                     }
                 }
-                block(
-                    &mut acc,
-                    &to_ball[a],
-                    [pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]],
-                );
-                block(&mut acc, &to_ground[a], pa);
-                ox[i] = acc[0];
-                oy[i] = acc[1];
-                oz[i] = acc[2];
+            }
+            // Pinned rows are 0 (the point blocks are added below, for the few that have one).
+            for (t, &m) in mass[base..base + nx].iter().enumerate() {
+                if m == 0.0 {
+                    ox[t] = 0.0;
+                    oy[t] = 0.0;
+                    oz[t] = 0.0;
+                }
             }
         };
-        let ball_chunk = |c: usize| -> [f64; 3] {
-            let mut acc = [0.0; 3];
-            for a in c * CHUNK..((c + 1) * CHUNK).min(n) {
-                let d = [pb[0] - p[0][a], pb[1] - p[1][a], pb[2] - p[2][a]];
-                block(&mut acc, &to_ball[a], d);
-            }
-            acc
-        };
-        let parallel = n >= PARALLEL_THRESHOLD;
+        // The ball's row: its partial sums by chunk of particles, as a sum over every
+        // particle would group them (a zero block adds nothing).
         let chunks = n.div_ceil(CHUNK);
         let bp = &mut self.ball_partials[..chunks];
-        if parallel {
-            bp.par_iter_mut()
-                .enumerate()
-                .for_each(|(c, o)| *o = ball_chunk(c));
-        } else {
-            bp.iter_mut()
-                .enumerate()
-                .for_each(|(c, o)| *o = ball_chunk(c));
+        bp.fill([0.0; 3]);
+        for &a in &self.active {
+            let d = [pb[0] - p[0][a], pb[1] - p[1][a], pb[2] - p[2][a]];
+            block(&mut bp[a / CHUNK], &to_ball[a], d);
         }
+        let parallel = n >= PARALLEL_THRESHOLD;
         let mut ball = [mass[n] * pb[0], mass[n] * pb[1], mass[n] * pb[2]];
         for part in bp.iter() {
             for ax in 0..3 {
@@ -420,6 +466,22 @@ impl ImplicitEuler {
             {
                 row(j, x, y, z);
             }
+        }
+        for &a in &self.active {
+            if mass[a] == 0.0 {
+                continue;
+            }
+            let pa = [p[0][a], p[1][a], p[2][a]];
+            let mut acc = [ox[a], oy[a], oz[a]];
+            block(
+                &mut acc,
+                &to_ball[a],
+                [pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]],
+            );
+            block(&mut acc, &to_ground[a], pa);
+            ox[a] = acc[0];
+            oy[a] = acc[1];
+            oz[a] = acc[2];
         }
         ox[n] = ball[0];
         oy[n] = ball[1];

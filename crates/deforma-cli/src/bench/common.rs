@@ -30,6 +30,12 @@ pub struct BenchArgs {
     /// Run on a rayon pool of this many threads, 1 to 1024 (default: every core).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Time this integrator (symplectic-euler, explicit-euler, rk4, implicit-euler; the same as
+    /// --set sim.integrator=NAME). For any but symplectic Euler, each cell is timed with
+    /// symplectic Euler too (the explicit step the default runs) and the ratio is printed
+    /// beside it; with implicit Euler, the conjugate-gradient iterations per step as well.
+    #[arg(long, value_name = "NAME", conflicts_with = "sea")]
+    pub integrator: Option<String>,
     /// Override a key of the benchmarked scene (the seed `goal`): --set sim.integrator=rk4.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,

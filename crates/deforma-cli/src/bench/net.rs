@@ -6,6 +6,7 @@
 use std::fmt::Write as _;
 
 use deforma::goal::GoalSim;
+use deforma::integrate::Integrator;
 use deforma::net::spring_count;
 use deforma::scene::{Layout, Scene};
 use serde::Serialize;
@@ -84,6 +85,17 @@ pub struct Cell {
     /// time per step), and the rebuilds per step.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub collision_search: Option<CollisionShare>,
+    /// For an integrator other than symplectic Euler: the median time per step of the same
+    /// cell with symplectic Euler (the explicit step), s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub explicit_time_per_step_s: Option<f64>,
+    /// time_per_step_s / explicit_time_per_step_s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_over_explicit: Option<f64>,
+    /// With implicit Euler: conjugate-gradient iterations per step, over the timed and warm-up
+    /// steps.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cg_iterations_per_step: Option<f64>,
 }
 
 /// The share of a step self-collision's search takes (see [`Cell::collision_search`]).
@@ -262,12 +274,16 @@ fn time_cell(
         .forces()
         .self_collision()
         .map(|c| (c.rebuilds(), sim.steps()));
+    let (mut cg, mut stepped) = (0u64, 0u64);
     let (t, min) = sample(steps, args.samples, |k| {
         for _ in 0..k {
             sim.step()?;
+            cg += u64::from(sim.cg_iterations());
         }
+        stepped += k;
         Ok(())
     })?;
+    let implicit = sim.integrator() == Integrator::ImplicitEuler;
     let particles = nx * ny;
     let li = Layout::ALL.iter().position(|&l| l == layout).unwrap_or(0);
     let ri = REPORT_SIZES.iter().position(|&s| s == particles);
@@ -287,7 +303,17 @@ fn time_cell(
         report_time: ri.and_then(|r| REPORT_TIME[li][r]),
         report_springs: ri.and_then(|r| REPORT_SPRINGS[li][r]),
         collision_search: collision_share(&sim, start, t),
+        explicit_time_per_step_s: None,
+        time_over_explicit: None,
+        cg_iterations_per_step: implicit.then(|| cg as f64 / stepped.max(1) as f64),
     })
+}
+
+/// `cell` with its time against `explicit`'s (the same cell with symplectic Euler).
+fn beside(mut cell: Cell, explicit: &Cell) -> Cell {
+    cell.explicit_time_per_step_s = Some(explicit.time_per_step_s);
+    cell.time_over_explicit = Some(cell.time_per_step_s / explicit.time_per_step_s);
+    cell
 }
 
 /// Least-squares slope of log(time) against log(springs).
@@ -312,14 +338,36 @@ fn growth(cells: &[Cell]) -> Option<f64> {
 pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
     let layouts = parse_layouts(&args.layouts)?;
     let sizes = parse_sizes(args.particles.as_deref())?;
-    let base = load_scene("goal", &args.set)?;
+    let mut set = args.set.clone();
+    if let Some(name) = &args.integrator {
+        if let Some(s) = set
+            .iter()
+            .find(|s| s.trim_start().starts_with("sim.integrator"))
+        {
+            return Err(Failure::Input(format!(
+                "--integrator {name} and --set {s} both name the integrator; give it once"
+            )));
+        }
+        set.push(format!("sim.integrator={name}"));
+    }
+    let base = load_scene("goal", &set)?;
+    // The explicit step to compare with: the same scene with symplectic Euler.
+    let explicit = (base.sim.integrator != Integrator::SymplecticEuler).then(|| {
+        let mut e = base.clone();
+        e.sim.integrator = Integrator::SymplecticEuler;
+        e
+    });
     let go = || -> Result<BenchResult, Failure> {
         let mut cells = Vec::new();
         let bar = Bar::new("bench", (sizes.len() * layouts.len()) as u64, "cells");
         for &(nx, ny) in &sizes {
             for &l in &layouts {
                 bar.message(format!("{} {nx}x{ny}", l.name()));
-                cells.push(time_cell(&base, l, nx, ny, args)?);
+                let mut cell = time_cell(&base, l, nx, ny, args)?;
+                if let Some(e) = &explicit {
+                    cell = beside(cell, &time_cell(e, l, nx, ny, args)?);
+                }
+                cells.push(cell);
                 bar.inc(1);
             }
         }
@@ -451,6 +499,26 @@ fn tables(r: &BenchResult, layouts: &[Layout], sizes: &[(usize, usize)]) -> Stri
     table(&mut s, "NANOSECONDS PER SPRING PER STEP", &|c| {
         format!("{:.2}", c.ns_per_spring)
     });
+    if r.cells.iter().any(|c| c.time_over_explicit.is_some()) {
+        table(
+            &mut s,
+            &format!(
+                "TIME PER STEP OVER SYMPLECTIC EULER'S (x) [symplectic Euler's, ms]: {} against the explicit step",
+                r.integrator
+            ),
+            &|c| match (c.time_over_explicit, c.explicit_time_per_step_s) {
+                (Some(q), Some(e)) => format!("{q:.2} [{:.4}]", e * 1e3),
+                _ => String::new(),
+            },
+        );
+    }
+    if r.cells.iter().any(|c| c.cg_iterations_per_step.is_some()) {
+        table(&mut s, "CONJUGATE-GRADIENT ITERATIONS PER STEP", &|c| {
+            c.cg_iterations_per_step
+                .map(|n| format!("{n:.1}"))
+                .unwrap_or_default()
+        });
+    }
     if let Some(p) = r.growth_exponent {
         let lo = r
             .cells
@@ -519,6 +587,9 @@ mod tests {
             report_time: None,
             report_springs: None,
             collision_search: None,
+            explicit_time_per_step_s: None,
+            time_over_explicit: None,
+            cg_iterations_per_step: None,
         };
         let cells: Vec<Cell> = [1000, 4000, 16000]
             .iter()
