@@ -1,28 +1,42 @@
 #!/usr/bin/env bash
 # Mutation testing of the physics core with cargo-mutants (`cargo install cargo-mutants`).
-#   scripts/mutants.sh [--lib] [--shard K/N] [FILE...]
+#   scripts/mutants.sh [--lib] [--test NAME]... [--shard K/N] [--resume] [--in-diff FILE] [FILE...]
 # Runs the mutants of FILE... (default: the core files listed below) against the library's
 # tests, excluding the equivalent mutants of scripts/mutants-skip.txt, and writes its results
-# under mutants.out/ (caught.txt, missed.txt, ...). --lib runs only the unit tests beside the
-# code (seconds a mutant: a first pass); without it every test of the library runs (a minute
-# a mutant on 2 cores). --shard K/N runs the K-th of N slices, for several machines or runs.
+# under mutants.out/ (caught.txt, missed.txt, ...). Builds with the `mutants` profile
+# (Cargo.toml: incremental, opt-level 1), so a mutant's rebuild takes about 12 s on 2 cores
+# instead of 40. --lib runs only the unit tests beside the code, --test NAME (repeatable) that
+# integration test too (seconds a mutant: a first pass); with neither, every test of the
+# library runs (a minute or more a mutant). --shard K/N runs the K-th of N slices, for several
+# machines or runs; --resume skips the mutants an earlier run here caught (cargo-mutants'
+# --iterate), so a stopped run goes on where it was; --in-diff FILE only the mutants of the
+# lines a diff (`git diff main > FILE`) touches, as before each submission. Other options
+# (--list, -j N, ...) go to cargo-mutants.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-args=(-p deforma --timeout 300)
+args=(-p deforma --timeout 300 --profile mutants)
 tests=()
 files=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --lib) tests=(-- --lib); shift ;;
+    --lib) tests+=(--lib); shift ;;
+    --test) tests+=(--test "$2"); shift 2 ;;
     --shard) args+=(--shard "$2"); shift 2 ;;
+    --resume) args+=(--iterate); shift ;;
+    --in-diff) args+=(--in-diff "$2"); shift 2 ;;
+    -j|--jobs) args+=(--jobs "$2"); shift 2 ;;
+    -*) args+=("$1"); shift ;; # any other option of cargo-mutants (--list, ...)
     *) files+=("$1"); shift ;;
   esac
 done
+[ ${#tests[@]} -gt 0 ] && tests=(-- "${tests[@]}")
 if [ ${#files[@]} -eq 0 ]; then
   files=(crates/deforma/src/net/spring.rs crates/deforma/src/forces.rs crates/deforma/src/term.rs
          crates/deforma/src/contact.rs crates/deforma/src/net/mod.rs crates/deforma/src/net/kernel.rs
          crates/deforma/src/integrate.rs crates/deforma/src/implicit.rs crates/deforma/src/goal/mod.rs
-         crates/deforma/src/goal/monitor.rs crates/deforma/src/waves/wave.rs crates/deforma/src/waves/ball.rs)
+         crates/deforma/src/goal/monitor.rs crates/deforma/src/waves/wave.rs crates/deforma/src/waves/ball.rs
+         crates/deforma/src/waves/spectrum.rs crates/deforma/src/waves/fft.rs crates/deforma/src/waves/trig.rs
+         crates/deforma/src/waves/stream.rs)
 fi
 for f in "${files[@]}"; do args+=(--file "$f"); done
 while IFS= read -r re; do
