@@ -115,45 +115,20 @@ fn frames(o: &Orbit, points: &[Vec3], viewport: Viewport, margin: f32) -> bool {
 /// net's centre, at the nearest distance where the net at rest and the ball's start fit a view
 /// of aspect [`MIN_ASPECT`] with a margin.
 pub fn goal_orbit(scene: &Scene) -> Orbit {
-    let n = scene.net_or_default();
-    let hx = (n.nodes[0].max(2) - 1) as f32 * n.spacing[0] as f32 * 0.5;
-    let hy = (n.nodes[1].max(2) - 1) as f32 * n.spacing[1] as f32 * 0.5;
-    let b = scene.ball_or_default();
-    let (r, d) = (b.radius as f32, b.distance as f32);
-    let mut points = vec![
-        vec3(-hx, -hy, 0.0),
-        vec3(hx, -hy, 0.0),
-        vec3(-hx, hy, 0.0),
-        vec3(hx, hy, 0.0),
-    ];
-    for s in [
-        vec3(r, 0.0, 0.0),
-        vec3(-r, 0.0, 0.0),
-        vec3(0.0, r, 0.0),
-        vec3(0.0, -r, 0.0),
-    ] {
-        points.push(vec3(0.0, 0.0, d) + s);
-    }
-    let mut o = Orbit {
+    let points = deforma::view::goal_points(scene);
+    let seen: Vec<Vec3> = points
+        .iter()
+        .map(|p| vec3(p[0] as f32, p[1] as f32, p[2] as f32))
+        .collect();
+    let orbit = |distance: f64| Orbit {
         azimuth: GOAL_AZIMUTH,
         elevation: GOAL_ELEVATION,
-        distance: 0.0,
+        distance: distance as f32,
         target: vec3(0.0, 0.0, 0.0),
     };
-    let extent = points.iter().map(|p| p.magnitude()).fold(1.0, f32::max);
     let viewport = Viewport::new_at_origo((360.0 * MIN_ASPECT) as u32, 360);
-    // The framing distance by bisection: near enough to fill the view, far enough to fit.
-    let (mut lo, mut hi) = (extent * 1.05, extent * 50.0);
-    for _ in 0..40 {
-        o.distance = 0.5 * (lo + hi);
-        if frames(&o, &points, viewport, 0.08) {
-            hi = o.distance;
-        } else {
-            lo = o.distance;
-        }
-    }
-    o.distance = hi;
-    o
+    let fits = |d: f64| frames(&orbit(d), &seen, viewport, 0.08);
+    orbit(deforma::view::framing_distance(&points, fits))
 }
 
 /// The waves' mean direction of travel near `at` (x, z): the library's rule

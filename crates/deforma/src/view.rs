@@ -3,7 +3,9 @@
 //!
 //! - a goal net is seen from behind the goal ([`GOAL_AZIMUTH`], [`GOAL_ELEVATION`]), so the
 //!   net stands between the camera and the ball and the ball never hides the springs' load
-//!   colours or the first tears (each front end then frames the net and the ball's start);
+//!   colours or the first tears, at the nearest distance at which the net's corners and the
+//!   ball's start fit ([`goal_points`], [`framing_distance`]; each front end projects with its
+//!   own camera);
 //! - a sea is seen looking along the crests of its waves ([`sea_orbit`]), [`SEA_ELEVATION`]
 //!   above the beach ball and [`SEA_DISTANCE_RADII`] radii from it, and follows the ball: no
 //!   crest stands between the camera and the ball, which stays about 50 pixels across in a
@@ -11,6 +13,7 @@
 //!   ([`SPECTRUM_ELEVATION`], [`SPECTRUM_DISTANCE_FACTOR`]), so its many small waves and the
 //!   horizon's sky show.
 
+use crate::scene::Scene;
 use crate::sea::SeaSim;
 use crate::waves::{Wave, WaveKind};
 
@@ -27,6 +30,49 @@ pub const SEA_DISTANCE_RADII: f64 = 20.0;
 pub const SPECTRUM_ELEVATION: f64 = 18.0;
 /// A spectrum sea's camera distance over a report sea's.
 pub const SPECTRUM_DISTANCE_FACTOR: f64 = 2.5;
+
+/// The points a goal net's default view must show, centred on the net: its four corners and
+/// the ball's silhouette (its centre ± its radius along x and y) where the ball starts.
+#[must_use]
+pub fn goal_points(scene: &Scene) -> [[f64; 3]; 8] {
+    let n = scene.net_or_default();
+    let hx = (n.nodes[0].max(2) - 1) as f64 * n.spacing[0] * 0.5;
+    let hy = (n.nodes[1].max(2) - 1) as f64 * n.spacing[1] * 0.5;
+    let b = scene.ball_or_default();
+    let (r, d) = (b.radius, b.distance);
+    [
+        [-hx, -hy, 0.0],
+        [hx, -hy, 0.0],
+        [-hx, hy, 0.0],
+        [hx, hy, 0.0],
+        [r, 0.0, d],
+        [-r, 0.0, d],
+        [0.0, r, d],
+        [0.0, -r, d],
+    ]
+}
+
+/// The nearest camera distance at which `fits(distance)` holds (the front end's projection of
+/// `points` inside its picture), by 50 halvings of [1.05, 50] × the points' largest distance
+/// from the target (at least 1): `fits` must hold from some distance on, as a camera backing
+/// away sees more. The upper end is returned where nothing in the range fits.
+#[must_use]
+pub fn framing_distance(points: &[[f64; 3]], fits: impl Fn(f64) -> bool) -> f64 {
+    let extent = points
+        .iter()
+        .map(|p| (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt())
+        .fold(1.0, f64::max);
+    let (mut lo, mut hi) = (extent * 1.05, extent * 50.0);
+    for _ in 0..50 {
+        let mid = 0.5 * (lo + hi);
+        if fits(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    hi
+}
 
 /// A camera orbiting a target: the CLI's `--camera AZIMUTH,ELEVATION,DISTANCE[,TX,TY,TZ]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -147,5 +193,34 @@ mod tests {
         back.direction = [-w.direction[0], -w.direction[1]];
         s.waves = vec![w, back];
         assert!(mean_wave_direction(&s.waves, [0.0, 0.0]).is_some());
+    }
+
+    #[test]
+    fn the_framing_distance_is_the_nearest_that_fits() {
+        let pts = [[3.0, 4.0, 0.0], [0.0, 0.0, -2.0]]; // extent 5: range [5.25, 250]
+        for edge in [5.3, 17.0, 249.0] {
+            let d = framing_distance(&pts, |d| d >= edge);
+            assert!(
+                d >= edge && d - edge < 250.0 * 2f64.powi(-45),
+                "{edge}: {d}"
+            );
+        }
+        // Nothing fits: the far end; everything fits: the near end, to the halvings.
+        assert_eq!(framing_distance(&pts, |_| false), 250.0);
+        assert!((framing_distance(&pts, |_| true) - 5.25).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_goal_view_shows_the_nets_corners_and_the_balls_start() {
+        let scene = Scene::builtin("goal").unwrap();
+        let net = scene.net_or_default();
+        let ball = scene.ball_or_default();
+        let p = goal_points(&scene);
+        let hx = (net.nodes[0] - 1) as f64 * net.spacing[0] / 2.0;
+        let hy = (net.nodes[1] - 1) as f64 * net.spacing[1] / 2.0;
+        assert_eq!(p[0], [-hx, -hy, 0.0]);
+        assert_eq!(p[3], [hx, hy, 0.0]);
+        assert_eq!(p[4], [ball.radius, 0.0, ball.distance]);
+        assert_eq!(p[7], [0.0, -ball.radius, ball.distance]);
     }
 }

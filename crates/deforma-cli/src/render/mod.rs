@@ -105,30 +105,17 @@ use deforma::view::{GOAL_AZIMUTH, GOAL_ELEVATION};
 /// where the net at rest and the ball's start fit with an 8 % margin. The viewer's rule
 /// (`crates/deforma-viewer/src/camera.rs`).
 fn goal_orbit(scene: &Scene, aspect: f64) -> Orbit {
-    let n = scene.net_or_default();
-    let hx = (n.nodes[0].max(2) - 1) as f64 * n.spacing[0] * 0.5;
-    let hy = (n.nodes[1].max(2) - 1) as f64 * n.spacing[1] * 0.5;
-    let b = scene.ball_or_default();
-    let (r, d) = (b.radius, b.distance);
-    let mut points = vec![
-        [-hx, -hy, 0.0],
-        [hx, -hy, 0.0],
-        [-hx, hy, 0.0],
-        [hx, hy, 0.0],
-    ];
-    for s in [[r, 0.0], [-r, 0.0], [0.0, r], [0.0, -r]] {
-        points.push([s[0], s[1], d]);
-    }
-    let mut o = Orbit {
-        azimuth: GOAL_AZIMUTH,
-        elevation: GOAL_ELEVATION,
-        distance: 0.0,
-        target: [0.0; 3],
-    };
+    let points = deforma::view::goal_points(scene);
     let (h, margin) = (360usize, 0.08);
     let w = ((h as f64 * aspect).round() as usize).max(1);
-    let fits = |o: &Orbit| {
-        let cam = camera::Camera::new(o, w, h);
+    let orbit = |distance| Orbit {
+        azimuth: GOAL_AZIMUTH,
+        elevation: GOAL_ELEVATION,
+        distance,
+        target: [0.0; 3],
+    };
+    let fits = |distance| {
+        let cam = camera::Camera::new(&orbit(distance), w, h);
         points.iter().all(|&p| {
             cam.project(p).is_some_and(|q| {
                 (q.x - 0.5 * w as f64).abs() <= (1.0 - margin) * 0.5 * w as f64
@@ -136,22 +123,7 @@ fn goal_orbit(scene: &Scene, aspect: f64) -> Orbit {
             })
         })
     };
-    let extent = points
-        .iter()
-        .map(|p| (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt())
-        .fold(1.0, f64::max);
-    // The framing distance by bisection: near enough to fill the view, far enough to fit.
-    let (mut lo, mut hi) = (extent * 1.05, extent * 50.0);
-    for _ in 0..50 {
-        o.distance = 0.5 * (lo + hi);
-        if fits(&o) {
-            hi = o.distance;
-        } else {
-            lo = o.distance;
-        }
-    }
-    o.distance = hi;
-    o
+    orbit(deforma::view::framing_distance(&points, fits))
 }
 
 /// The size of a sea scene's height map.
