@@ -65,15 +65,12 @@ pub fn interleave(local: &[Complex64], row: &mut [Complex64], nz: usize, used: u
     }
 }
 
-/// Orders this thread's streaming stores before whatever it does next (on x86-64 an
-/// `sfence`; elsewhere nothing, as nothing streams).
+/// Orders this thread's streaming stores before whatever it does next (an `sfence`).
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn fence() {
-    #[cfg(target_arch = "x86_64")]
     // SAFETY: a fence has no operands.
-    unsafe {
-        std::arch::x86_64::_mm_sfence()
-    };
+    unsafe { std::arch::x86_64::_mm_sfence() };
 }
 
 #[cfg(test)]
