@@ -58,6 +58,12 @@ pub fn interleave(local: &[Complex64], row: &mut [Complex64], nz: usize, used: u
         fence();
         return;
     }
+    interleave_plain(local, row, nz, used);
+}
+
+/// [`interleave`] with plain stores (an unaligned row, or another architecture).
+#[inline(always)]
+fn interleave_plain(local: &[Complex64], row: &mut [Complex64], nz: usize, used: usize) {
     for (iz, node) in row.chunks_exact_mut(used).enumerate() {
         for (f, v) in node.iter_mut().enumerate() {
             *v = local[f * nz + iz];
@@ -84,16 +90,19 @@ mod tests {
                 .map(|i| Complex64::new(i as f64, -(i as f64) - 0.5))
                 .collect();
             // (A Vec's buffer from the system allocator is 16-byte aligned on x86-64: the
-            // streaming path.)
-            let mut row = vec![Complex64::new(f64::NAN, f64::NAN); used * nz];
-            interleave(&local, &mut row, nz, used);
-            for iz in 0..nz {
-                for f in 0..used {
-                    assert_eq!(
-                        row[iz * used + f],
-                        local[f * nz + iz],
-                        "nz {nz} f {f} iz {iz}"
-                    );
+            // streaming path.) And the plain stores directly, which it never takes here.
+            for plain in [false, true] {
+                let mut row = vec![Complex64::new(f64::NAN, f64::NAN); used * nz];
+                if plain {
+                    interleave_plain(&local, &mut row, nz, used);
+                } else {
+                    interleave(&local, &mut row, nz, used);
+                }
+                for iz in 0..nz {
+                    for f in 0..used {
+                        let (got, want) = (row[iz * used + f], local[f * nz + iz]);
+                        assert_eq!(got, want, "plain {plain} nz {nz} f {f} iz {iz}");
+                    }
                 }
             }
         }
