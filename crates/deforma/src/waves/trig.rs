@@ -100,6 +100,24 @@ mod tests {
     }
 
     #[test]
+    fn near_a_multiple_of_half_pi_far_out_the_small_one_keeps_its_digits() {
+        // x the double nearest q π/2 for large q: sin or cos of it is the tiny r = x − q π/2
+        // (below 1e-11), which the reduction's third part of π/2 (q P3, up to 1.3e-16) must
+        // not swamp. Relative to r, the standard library is right to its last bits.
+        for q in [1_000i64, 12_345, 33_333, 60_001, 63_661] {
+            let x0 = q as f64 * std::f64::consts::FRAC_PI_2;
+            for x in [x0, x0.next_up(), x0.next_down(), -x0] {
+                let (s, c) = sin_cos(x);
+                let (s0, c0) = x.sin_cos();
+                let (small, want) = if s0.abs() < c0.abs() { (s, s0) } else { (c, c0) };
+                assert!(want.abs() < 1e-10, "{x}: {want}");
+                let rel = ((small - want) / want).abs();
+                assert!(rel < 1e-9, "x = {x} (q = {q}): {small:e} against {want:e}, {rel:e}");
+            }
+        }
+    }
+
+    #[test]
     fn each_quadrant_has_its_signs() {
         for (x, s, c) in [
             (0.3, 0.3f64.sin(), 0.3f64.cos()),
