@@ -193,3 +193,75 @@ fn bench_sea_bad_flags_exit_2() {
         assert!(err.contains(says), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn bench_integrator_times_the_explicit_step_beside_it() {
+    // Ratios and iteration counts are reported, not judged (no timed test): what is checked
+    // is that they are there, consistent with the times beside them, and absent where they
+    // have no meaning.
+    let run = |integrator: &str| {
+        let out = deforma(&[
+            "bench",
+            "--integrator",
+            integrator,
+            "--layouts",
+            "structural",
+            "--particles",
+            "9x5",
+            "--steps",
+            "3",
+            "--samples",
+            "1",
+            "--json",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+        assert_eq!(v["integrator"], integrator);
+        v["cells"][0].clone()
+    };
+    let c = run("implicit-euler");
+    let (t, e) = (
+        c["time_per_step_s"].as_f64().unwrap(),
+        c["explicit_time_per_step_s"].as_f64().unwrap(),
+    );
+    assert!(t > 0.0 && e > 0.0);
+    assert!((c["time_over_explicit"].as_f64().unwrap() - t / e).abs() <= 1e-12 * t / e);
+    let cg = c["cg_iterations_per_step"].as_f64().unwrap();
+    assert!(cg >= 1.0, "a plucked net takes CG iterations: {cg}");
+    // RK4 is compared too, but has no CG; symplectic Euler is the reference itself.
+    let c = run("rk4");
+    assert!(c["time_over_explicit"].as_f64().is_some());
+    assert!(c.get("cg_iterations_per_step").is_none());
+    let c = run("symplectic-euler");
+    assert!(c.get("time_over_explicit").is_none() && c.get("explicit_time_per_step_s").is_none());
+}
+
+#[test]
+fn bench_integrator_is_named_once_and_must_exist() {
+    let out = deforma(&[
+        "bench",
+        "--integrator",
+        "rk4",
+        "--set",
+        "sim.integrator=implicit-euler",
+        "--particles",
+        "9x5",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--integrator rk4") && err.contains("sim.integrator=implicit-euler"),
+        "{err}"
+    );
+    let out = deforma(&["bench", "--integrator", "leapfrog", "--particles", "9x5"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("leapfrog") && err.contains("implicit-euler"),
+        "{err}"
+    );
+}

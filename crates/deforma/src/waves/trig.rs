@@ -109,10 +109,17 @@ mod tests {
             for x in [x0, x0.next_up(), x0.next_down(), -x0] {
                 let (s, c) = sin_cos(x);
                 let (s0, c0) = x.sin_cos();
-                let (small, want) = if s0.abs() < c0.abs() { (s, s0) } else { (c, c0) };
+                let (small, want) = if s0.abs() < c0.abs() {
+                    (s, s0)
+                } else {
+                    (c, c0)
+                };
                 assert!(want.abs() < 1e-10, "{x}: {want}");
                 let rel = ((small - want) / want).abs();
-                assert!(rel < 1e-9, "x = {x} (q = {q}): {small:e} against {want:e}, {rel:e}");
+                assert!(
+                    rel < 1e-9,
+                    "x = {x} (q = {q}): {small:e} against {want:e}, {rel:e}"
+                );
             }
         }
     }
