@@ -8,7 +8,7 @@ use common::deforma;
 
 #[test]
 fn bench_sea_has_a_spectrum_row_per_resolution() {
-    let out = deforma(&[
+    let j = common::deforma_json(&[
         "bench",
         "--sea",
         "--resolutions",
@@ -21,12 +21,6 @@ fn bench_sea_has_a_spectrum_row_per_resolution() {
         "1",
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(j["timed_spectrum"].as_str().unwrap().contains("ocean"));
     let rows = j["spectrum"].as_array().unwrap();
     let res: Vec<u64> = rows

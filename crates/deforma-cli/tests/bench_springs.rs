@@ -12,7 +12,7 @@ use deforma::scene::Layout;
 
 #[test]
 fn bench_counts_springs_by_the_formulas() {
-    let out = deforma(&[
+    let v = common::deforma_json(&[
         "bench",
         "--particles",
         "860,3480,9x5",
@@ -22,12 +22,6 @@ fn bench_counts_springs_by_the_formulas() {
         "1",
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
     let cells = v["cells"].as_array().expect("cells");
     assert_eq!(cells.len(), 3 * 7, "every layout at every size");
     for c in cells {
@@ -134,7 +128,7 @@ fn bench_bad_flags_exit_2() {
 
 #[test]
 fn bench_sea_times_every_resolution_and_wave_count() {
-    let out = deforma(&[
+    let j = common::deforma_json(&[
         "bench",
         "--sea",
         "--resolutions",
@@ -147,12 +141,6 @@ fn bench_sea_times_every_resolution_and_wave_count() {
         "1",
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let cells = j["cells"].as_array().unwrap();
     let got: Vec<(u64, u64)> = cells
         .iter()
@@ -200,7 +188,7 @@ fn bench_integrator_times_the_explicit_step_beside_it() {
     // is that they are there, consistent with the times beside them, and absent where they
     // have no meaning.
     let run = |integrator: &str| {
-        let out = deforma(&[
+        let v = common::deforma_json(&[
             "bench",
             "--integrator",
             integrator,
@@ -214,12 +202,6 @@ fn bench_integrator_times_the_explicit_step_beside_it() {
             "1",
             "--json",
         ]);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
         assert_eq!(v["integrator"], integrator);
         v["cells"][0].clone()
     };

@@ -45,7 +45,7 @@ fn json_has_the_documented_fields() {
 
 #[test]
 fn set_overrides_and_steps() {
-    let out = deforma(&[
+    let v = common::deforma_json(&[
         "run",
         "goal",
         "--json",
@@ -58,8 +58,6 @@ fn set_overrides_and_steps() {
         "--set",
         "net.break_force=inf",
     ]);
-    assert!(out.status.success());
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["steps"], 100);
     assert_eq!(v["net"]["layout"], "shear");
     assert_eq!(v["net"]["particles"], 120);

@@ -4,15 +4,7 @@
 
 mod common;
 
-fn study(args: &[&str]) -> serde_json::Value {
-    let out = common::deforma(args);
-    assert!(
-        out.status.success(),
-        "deforma {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("--json prints one JSON object")
-}
+use common::deforma_json as study;
 
 #[test]
 fn ball_speed_study_finds_the_pass_through_speed() {

@@ -6,13 +6,7 @@ mod common;
 
 #[test]
 fn rest_times_fall_as_damping_rises() {
-    let out = common::deforma(&["study", "damping", "--json"]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    let v = common::deforma_json(&["study", "damping", "--json"]);
     let rows = v["rows"].as_array().expect("rows");
     let kd: Vec<f64> = rows.iter().map(|r| r["value"].as_f64().unwrap()).collect();
     assert!(

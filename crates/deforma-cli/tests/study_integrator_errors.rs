@@ -8,7 +8,7 @@ use deforma::scene::Integrator;
 
 #[test]
 fn a_failing_integrator_is_an_error_row() {
-    let out = common::deforma(&[
+    let v = common::deforma_json(&[
         "study",
         "integrator",
         "--set",
@@ -19,12 +19,6 @@ fn a_failing_integrator_is_an_error_row() {
         "1",
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let rows = v["rows"].as_array().unwrap();
     let names: Vec<&str> = rows.iter().map(|r| r["value"].as_str().unwrap()).collect();
     let all: Vec<&str> = Integrator::ALL.iter().map(|i| i.name()).collect();

@@ -29,6 +29,18 @@ pub fn deforma(args: &[&str]) -> Output {
     command().args(args).output().expect("deforma runs")
 }
 
+/// Runs `deforma ARGS` (ending in `--json`), which must succeed, and reads the one JSON object
+/// it prints; a failure shows the arguments and stderr.
+pub fn deforma_json(args: &[&str]) -> serde_json::Value {
+    let out = deforma(args);
+    assert!(
+        out.status.success(),
+        "deforma {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("--json prints one JSON object")
+}
+
 /// Runs `deforma ARGS` to the end: its exit status (-1 when a signal ended it), its stdout and
 /// its stderr, each UTF-8.
 pub fn deforma_text(args: &[&str]) -> (i32, String, String) {
