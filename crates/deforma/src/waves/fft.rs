@@ -37,6 +37,7 @@ use rustfft::{Fft, FftPlanner};
 
 use super::preset::SplitMix64;
 use super::spectrum::{dispersion, Spectrum};
+use super::wave::normal_from_partials;
 use super::{stream, trig};
 
 /// Most modes a point query sums: the strongest (see [`SpectralSea::point_modes`]); a grid
@@ -361,6 +362,16 @@ pub struct FieldOut<'a> {
 /// 16 slower).
 const PREFETCH: usize = 8;
 
+/// The packed fields a sea's synthesis computes: all four with the choppy displacement, the
+/// first two (η, ηx; ηz) without.
+fn fields_used(sea: &SpectralSea) -> usize {
+    if sea.choppiness != 0.0 {
+        FIELDS
+    } else {
+        2
+    }
+}
+
 /// Packed fields per FFT row.
 const FIELDS: usize = 4;
 
@@ -394,7 +405,7 @@ impl SpectralField {
         let mut planner = FftPlanner::new();
         let plan_x = planner.plan_fft_inverse(nx);
         let plan_z = planner.plan_fft_inverse(nz);
-        let used = if sea.choppiness != 0.0 { 4 } else { 2 };
+        let used = fields_used(&sea);
         SpectralField {
             sea,
             plan_x,
@@ -412,7 +423,7 @@ impl SpectralField {
     /// of `ZBLOCK` (8) rows of constant z, the columns gathered (the transpose), their FFTs
     /// along x, and the nodes' positions, normals and Jacobian.
     pub fn synthesize(&mut self, t: f64, out: FieldOut<'_>) -> (f64, f64) {
-        let used = if self.sea.choppiness != 0.0 { 4 } else { 2 };
+        let used = fields_used(&self.sea);
         self.spectra_along_z(t, used);
         self.along_x_to_nodes(used, out)
     }
@@ -551,17 +562,7 @@ impl SpectralField {
                         hi = hi.max(eta);
                         // ∂P/∂x = (1 + Dxx, ηx, Dxz), ∂P/∂z = (Dxz, ηz, 1 + Dzz); n = ∂P/∂z × ∂P/∂x.
                         let (a, c) = (1.0 + dxx, 1.0 + dzz);
-                        let n = [ez * dxz - c * ex, c * a - dxz * dxz, dxz * ex - ez * a];
-                        let l = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
-                        if l > 0.0 && l.is_finite() {
-                            qx[o] = n[0] / l;
-                            qy[o] = n[1] / l;
-                            qz[o] = n[2] / l;
-                        } else {
-                            qx[o] = 0.0;
-                            qy[o] = 1.0;
-                            qz[o] = 0.0;
-                        }
+                        [qx[o], qy[o], qz[o]] = normal_from_partials([a, ex, dxz], [dxz, ez, c]);
                         jj[o] = a * c - dxz * dxz;
                     }
                 }

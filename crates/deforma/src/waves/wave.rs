@@ -315,6 +315,7 @@ pub fn partials(waves: &[Wave], x: f64, z: f64, t: f64) -> ([f64; 3], [f64; 3]) 
 }
 
 /// The unit normal ∂P/∂z × ∂P/∂x (pointing up, +y, on a surface that does not fold).
+#[inline]
 pub fn normal_from_partials(dx: [f64; 3], dz: [f64; 3]) -> [f64; 3] {
     let n = [
         dz[1] * dx[2] - dz[2] * dx[1],
