@@ -35,13 +35,13 @@ type BandJob<'a> = (
 
 /// A family with its springs pointing upward (dj ≥ 0; dj = 0 ⇒ di > 0).
 #[derive(Debug, Clone, Copy)]
-struct Up {
-    fam: usize,
-    di: isize,
-    dj: usize,
-    rest: f64,
+pub(super) struct Up {
+    pub(super) fam: usize,
+    pub(super) di: isize,
+    pub(super) dj: usize,
+    pub(super) rest: f64,
     /// The alive bit sits at the upper end (the family was stored pointing downward).
-    bit_at_target: bool,
+    pub(super) bit_at_target: bool,
 }
 
 #[derive(Debug, Clone, Default)]
@@ -61,13 +61,16 @@ pub struct FusedScratch {
     nx: usize,
     band_rows: usize,
     fixed: bool,
+    /// The flat sweep's buffers (a small net: [`super::flat`]).
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+    pub(super) flat: super::flat::FlatScratch,
     bands: Vec<Band>,
     /// Per row: Σ|v|² and Σx (x, y, z) of its new state, and the contact force on the ball
     /// (x, y, z), summed in column order.
-    row_sums: Vec<[f64; 7]>,
+    pub(super) row_sums: Vec<[f64; 7]>,
     /// Per band, the old state (x0, x1, x2, v0, v1, v2) of rows b0 − 2, b0 − 1, b1, b1 + 1.
     ghosts: Vec<[Vec<f64>; 6]>,
-    ups: Vec<Up>,
+    pub(super) ups: Vec<Up>,
 }
 
 /// What a fused step found.
@@ -87,8 +90,28 @@ pub struct FusedReport {
     pub sx: [f64; 3],
 }
 
+impl FusedReport {
+    /// The report of a sweep's row sums (Σ|v|², Σx, the contact force on the ball), summed in
+    /// row order; no contacts, no springs over the limit, finite.
+    pub(super) fn from_rows(rows: &[[f64; 7]]) -> FusedReport {
+        let mut rep = FusedReport {
+            finite: true,
+            ..FusedReport::default()
+        };
+        for s in rows {
+            rep.v2 += s[0];
+            for a in 0..3 {
+                rep.sx[a] += s[1 + a];
+                rep.ball_force[a] += s[4 + a];
+            }
+        }
+        rep
+    }
+}
+
 impl FusedScratch {
-    /// Scratch with a fixed band height (for tests: the result must not depend on it).
+    /// Scratch with a fixed band height, for tests: the result must not depend on it. It takes
+    /// the banded sweep whatever the net's size (the default takes the flat one for a small net).
     pub fn with_band_rows(rows: usize) -> FusedScratch {
         FusedScratch {
             band_rows: rows.max(1),
@@ -184,11 +207,18 @@ impl Net {
     ) -> FusedReport {
         let gravity = terms.acceleration();
         let (nx, ny) = (self.nx, self.ny);
-        scratch.fit(nx, ny, rayon::current_num_threads());
-        let band_rows = scratch.band_rows;
         if scratch.ups.len() != self.families.len() {
             scratch.ups = self.up_families();
         }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+        if !scratch.fixed && super::flat::fits(nx, ny) {
+            if scratch.row_sums.len() != ny {
+                scratch.row_sums = vec![[0.0; 7]; ny];
+            }
+            return self.flat_step(x, v, inv_mass, terms, ball, dt, scratch);
+        }
+        scratch.fit(nx, ny, rayon::current_num_threads());
+        let band_rows = scratch.band_rows;
         let ups = std::mem::take(&mut scratch.ups);
         let chunk = band_rows * nx;
         let n = nx * ny;
@@ -273,17 +303,7 @@ impl Net {
                 .for_each(work);
         }
         scratch.ups = ups;
-        let mut rep = FusedReport {
-            finite: true,
-            ..FusedReport::default()
-        };
-        for s in &scratch.row_sums {
-            rep.v2 += s[0];
-            for a in 0..3 {
-                rep.sx[a] += s[1 + a];
-                rep.ball_force[a] += s[4 + a];
-            }
-        }
+        let mut rep = FusedReport::from_rows(&scratch.row_sums);
         for band in &mut scratch.bands {
             rep.contacts += band.contacts;
             rep.over_limit.append(&mut band.over);
@@ -494,55 +514,122 @@ impl Net {
             );
         }
         let w = &inv_mass[p0..p0 + nx];
-        // The row's sums for the divergence watch, while the row is in cache: eight lanes
-        // in a fixed order, so they vectorise and give the same bits whatever the thread count.
-        // They also stand for the finite check: a NaN or an infinity in the row makes them
-        // non-finite (v² ≥ 0 never cancels; so do |v| > 1e154 and an overflowing Σx, which
-        // only an exploded state reaches).
-        let mut v2 = [0.0f64; 8];
-        let mut sx = [[0.0f64; 8]; 3];
         let (xo, vo) = own.split_at_mut(3);
-        for a in 0..3 {
-            let g = gravity[a];
-            let f = &acc[a][..nx];
-            let h = &mut band.h[a][..nx];
-            let xs = &mut xo[a][o0..o0 + nx];
-            let vs = &mut vo[a][o0..o0 + nx];
-            // Three simple passes over the row (in L1 by now), each of which vectorises.
-            for (((v, &f), h), &w) in vs.iter_mut().zip(f).zip(h.iter_mut()).zip(w) {
-                let gs = if w > 0.0 { g } else { 0.0 };
-                *v += dt * ((f + *h) * w + gs);
-                *h = 0.0;
-            }
-            for (x, &v) in xs.iter_mut().zip(vs.iter()) {
-                *x += dt * v;
-            }
-            let lanes = &mut sx[a];
-            let full = nx - nx % 8;
-            for (xs, vs) in xs[..full].chunks_exact(8).zip(vs[..full].chunks_exact(8)) {
-                for l in 0..8 {
-                    v2[l] += vs[l] * vs[l];
-                    lanes[l] += xs[l];
-                }
-            }
-            for i in full..nx {
-                v2[i - full] += vs[i] * vs[i];
-                lanes[i - full] += xs[i];
-            }
-        }
-        let v2 = lane_sum(&v2);
-        let sx = sx.map(|l| lane_sum(&l));
-        band.bad |= !(v2.is_finite() && sx.iter().all(|s| s.is_finite()));
+        let [hx, hy, hz] = band.h.split_mut();
+        let [xx, xy, xz] = xo else { unreachable!() };
+        let [vx, vy, vz] = vo else { unreachable!() };
+        let [v2, sx0, sx1, sx2] = update_row(
+            [&acc[0][..nx], &acc[1][..nx], &acc[2][..nx]],
+            [&mut hx[..nx], &mut hy[..nx], &mut hz[..nx]],
+            [
+                &mut xx[o0..o0 + nx],
+                &mut xy[o0..o0 + nx],
+                &mut xz[o0..o0 + nx],
+            ],
+            [
+                &mut vx[o0..o0 + nx],
+                &mut vy[o0..o0 + nx],
+                &mut vz[o0..o0 + nx],
+            ],
+            w,
+            gravity,
+            dt,
+        );
+        band.bad |= !(v2.is_finite() && sx0.is_finite() && sx1.is_finite() && sx2.is_finite());
         *sum = [
             v2,
-            sx[0],
-            sx[1],
-            sx[2],
+            sx0,
+            sx1,
+            sx2,
             ball_force[0],
             ball_force[1],
             ball_force[2],
         ];
     }
+}
+
+/// Gravity and the symplectic-Euler update of one row in place (see [`update`]), and the row's
+/// sums ([`row_sums`]) while it is in cache.
+#[inline(always)]
+pub(super) fn update_row(
+    f: [&[f64]; 3],
+    h: [&mut [f64]; 3],
+    x: [&mut [f64]; 3],
+    v: [&mut [f64]; 3],
+    w: &[f64],
+    gravity: [f64; 3],
+    dt: f64,
+) -> [f64; 4] {
+    let [x0, x1, x2] = x;
+    let [v0, v1, v2] = v;
+    update(
+        f,
+        h,
+        [&mut *x0, &mut *x1, &mut *x2],
+        [&mut *v0, &mut *v1, &mut *v2],
+        w,
+        gravity,
+        dt,
+    );
+    row_sums([x0, x1, x2], [v0, v1, v2])
+}
+
+/// Gravity and the symplectic-Euler update of particles in place: v ← v + dt ((f + h) w + g)
+/// (g only where w > 0), x ← x + dt v; `h` (the far ends' forces of in-row springs) is zeroed
+/// for the next step. Each particle on its own: any span of particles gives the same bits.
+#[inline(always)]
+pub(super) fn update(
+    f: [&[f64]; 3],
+    h: [&mut [f64]; 3],
+    x: [&mut [f64]; 3],
+    v: [&mut [f64]; 3],
+    w: &[f64],
+    gravity: [f64; 3],
+    dt: f64,
+) {
+    let n = w.len();
+    for (a, ((h, xs), vs)) in h.into_iter().zip(x).zip(v).enumerate() {
+        let g = gravity[a];
+        let f = &f[a][..n];
+        let (h, xs, vs) = (&mut h[..n], &mut xs[..n], &mut vs[..n]);
+        // Two simple passes (in L1 by now), each of which vectorises.
+        for (((v, &f), h), &w) in vs.iter_mut().zip(f).zip(h.iter_mut()).zip(w) {
+            let gs = if w > 0.0 { g } else { 0.0 };
+            *v += dt * ((f + *h) * w + gs);
+            *h = 0.0;
+        }
+        for (x, &v) in xs.iter_mut().zip(vs.iter()) {
+            *x += dt * v;
+        }
+    }
+}
+
+/// A row's Σ|v|² and Σx per axis: eight lanes from the row's start in a fixed order, so they
+/// vectorise and give the same bits whatever the thread count. They also stand for the finite
+/// check: a NaN or an infinity in the row makes them non-finite (v² ≥ 0 never cancels; so do
+/// |v| > 1e154 and an overflowing Σx, which only an exploded state reaches).
+#[inline(always)]
+pub(super) fn row_sums(x: [&[f64]; 3], v: [&[f64]; 3]) -> [f64; 4] {
+    let nx = x[0].len();
+    let mut v2 = [0.0f64; 8];
+    let mut sx = [[0.0f64; 8]; 3];
+    for (a, (xs, vs)) in x.into_iter().zip(v).enumerate() {
+        let (xs, vs) = (&xs[..nx], &vs[..nx]);
+        let lanes = &mut sx[a];
+        let full = nx - nx % 8;
+        for (xs, vs) in xs[..full].chunks_exact(8).zip(vs[..full].chunks_exact(8)) {
+            for l in 0..8 {
+                v2[l] += vs[l] * vs[l];
+                lanes[l] += xs[l];
+            }
+        }
+        for i in full..nx {
+            v2[i - full] += vs[i] * vs[i];
+            lanes[i - full] += xs[i];
+        }
+    }
+    let sx = sx.map(|l| lane_sum(&l));
+    [lane_sum(&v2), sx[0], sx[1], sx[2]]
 }
 
 /// The rows a band reads: its own (row b0 first) and its ghost rows (b0 − 2, b0 − 1, b1,
@@ -690,9 +777,15 @@ mod tests {
             let contacts = contact.add_forces(&xb, n, &mut f);
             assert!(contacts > 0, "the test should exercise contacts");
             let mut results = Vec::new();
-            for rows in [29, 1, 2, 5, 8] {
+            // 0: the default scratch, which takes the flat sweep for this small net (builds
+            // without AVX-512: `flat.rs`) and must give the banded sweep's bits.
+            for rows in [29, 0, 1, 2, 5, 8] {
                 let (mut xo, mut vo) = (x.clone(), v.clone());
-                let mut sc = FusedScratch::with_band_rows(rows);
+                let mut sc = if rows == 0 {
+                    FusedScratch::default()
+                } else {
+                    FusedScratch::with_band_rows(rows)
+                };
                 let rep = net.fused_symplectic_step(
                     &mut xo,
                     &mut vo,
@@ -734,6 +827,11 @@ mod tests {
                     .chain(&vo)
                     .flat_map(|a| a.iter().map(|x| x.to_bits()))
                     .chain(rep.ball_force.iter().chain(&sums).map(|x| x.to_bits()))
+                    .chain(
+                        rep.over_limit
+                            .iter()
+                            .flat_map(|&(f, p)| [f as u64, p as u64]),
+                    )
                     .collect();
                 results.push(bits);
             }

@@ -36,6 +36,20 @@ pub(super) struct Src<'a>(pub(super) [&'a mut [f64]; 3]);
 /// Far end only (a halo row: the source lies in the band below).
 pub(super) struct Tgt<'a>(pub(super) [&'a mut [f64]; 3]);
 
+/// Stored, one entry per spring (the flat sweep's per-family buffers).
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+pub(super) struct Put<'a>(pub(super) [&'a mut [f64]; 3]);
+
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+impl Sink for Put<'_> {
+    #[inline(always)]
+    fn put(&mut self, t: usize, f: [f64; 3]) {
+        for a in 0..3 {
+            self.0[a][t] = f[a];
+        }
+    }
+}
+
 impl Sink for Both<'_> {
     #[inline(always)]
     fn put(&mut self, t: usize, f: [f64; 3]) {

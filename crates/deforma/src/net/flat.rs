@@ -1,0 +1,317 @@
+//! The fused step of a net small enough to live in the caches ([`fits`]: the report's 20 × 20
+//! nets and up to [`FLAT_LIMIT`] particles), in builds without AVX-512: the banded sweep's
+//! step (`fused.rs`) to the last bit, with each spring family evaluated in one loop over the
+//! whole grid instead of one call per row. At the report's 20-wide rows the per-row set-up of
+//! the banded sweep (slices, sinks, the rolling rows) cost more than the springs themselves.
+//!
+//! 1. Each family's springs, from the state at the start of the step: spring t joins particle
+//!    t to t + o (o = dj·nx + di, the family pointing upward), for every t in 0..n − o, into a
+//!    buffer of the family's own. The loop is the banded sweep's masked row loop over one row
+//!    n − o long: the mask is 1 for a whole spring and 0 for a broken one or where t's column
+//!    has no far end (i + di off the grid: the flat loop's wrap-around), whose force comes out
+//!    ±0. The mask multiplies exactly, so a whole spring's force is the banded sweep's bits.
+//! 2. Each particle's force is summed in the banded sweep's order: the springs of the family
+//!    rows two below pulling on it (far ends, in family order), then one below, then the
+//!    springs it is the source of (in family order); the in-row springs' far ends apart, added
+//!    at the update (the banded sweep's `h` row). ±0 from a masked spring changes no sum (a
+//!    sum that starts at +0 never becomes −0).
+//! 3. Row by row, the force list's row pass ([`ForceTerm::add_row`]); then the update of the
+//!    whole net at once ([`super::fused::update`], the banded sweep's own, particle by
+//!    particle), and each row's sums ([`super::fused::row_sums`]).
+//! 4. The tension check, where a family's loop found a spring possibly over the limit: each
+//!    spring exactly, in the banded sweep's order (row, family, column).
+
+use super::fused::{row_sums, update, FusedReport, FusedScratch, Up};
+use super::kernel::{spring_row, Put, SpringRow};
+use super::{DampingMode, Net};
+use crate::term::{ForceTerm, Row};
+use crate::Vec3s;
+
+/// The most particles the flat sweep takes: its buffers (three per family and axis, about
+/// 200 bytes a particle with six families) stay in a core's L2 cache. Measured (`deforma
+/// bench`, this module's A/B): at 64 × 64 it is still ahead of the banded sweep.
+pub(super) const FLAT_LIMIT: usize = 4096;
+
+/// Whether a net of nx × ny particles takes the flat sweep: at most [`FLAT_LIMIT`] particles
+/// and at least 3 along x (so every family's offset o is positive).
+pub(super) fn fits(nx: usize, ny: usize) -> bool {
+    nx >= 3 && nx * ny <= FLAT_LIMIT
+}
+
+/// The flat sweep's buffers, kept between steps.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct FlatScratch {
+    nx: usize,
+    ny: usize,
+    /// Per family (pointing up): the force of spring t on its source end, per axis.
+    force: Vec<[Vec<f64>; 3]>,
+    /// Per family: 1 where spring t has a far end on the grid, 0 where not.
+    valid: Vec<Vec<f64>>,
+    /// A family's mask with its broken springs cleared (families with broken springs).
+    mask: Vec<f64>,
+    /// The particles' summed spring forces, and the in-row springs' far ends (`h`).
+    acc: Vec3s,
+    h: Vec3s,
+    /// Per family: whether its loop found a spring possibly over the limit.
+    over: Vec<bool>,
+    /// Stage 2's sums in order: (family, far ends or sources).
+    ops: Vec<(usize, bool)>,
+}
+
+impl FlatScratch {
+    fn fit(&mut self, nx: usize, ny: usize, ups: &[Up]) {
+        if self.nx == nx && self.ny == ny && self.force.len() == ups.len() {
+            return;
+        }
+        let n = nx * ny;
+        self.nx = nx;
+        self.ny = ny;
+        self.force = ups
+            .iter()
+            .map(|_| std::array::from_fn(|_| vec![0.0; n]))
+            .collect();
+        self.valid = ups
+            .iter()
+            .map(|up| {
+                (0..n)
+                    .map(|t| {
+                        let j = (t % nx) as isize + up.di;
+                        if j >= 0 && j < nx as isize {
+                            1.0
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        self.mask = vec![0.0; n];
+        self.acc = Vec3s::zeros(n);
+        self.h = Vec3s::zeros(n);
+    }
+}
+
+/// The offset from a family's source particle to its far end (positive: see [`fits`]).
+fn offset(up: &Up, nx: usize) -> usize {
+    (up.dj as isize * nx as isize + up.di) as usize
+}
+
+impl Net {
+    /// [`Net::fused_symplectic_step`] for a net that [`fits`]: the same result, bit for bit.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn flat_step<T: ForceTerm>(
+        &self,
+        x: &mut Vec3s,
+        v: &mut Vec3s,
+        inv_mass: &[f64],
+        terms: &T,
+        ball: [f64; 3],
+        dt: f64,
+        scratch: &mut FusedScratch,
+    ) -> FusedReport {
+        let (nx, ny) = (self.nx, self.ny);
+        let n = nx * ny;
+        let ups = std::mem::take(&mut scratch.ups);
+        let flat = &mut scratch.flat;
+        flat.fit(nx, ny, &ups);
+        let axial = self.damping_mode == DampingMode::Axial;
+        // Stage 1: each family's springs, into its buffer.
+        let mut over = std::mem::take(&mut flat.over);
+        over.clear();
+        over.resize(ups.len(), false);
+        for (u, up) in ups.iter().enumerate() {
+            let o = offset(up, nx);
+            let len = n - o;
+            let fam = &self.families[up.fam];
+            let mask: &[f64] = if fam.row_broken.iter().all(|&b| b == 0) {
+                &flat.valid[u][..len]
+            } else {
+                self.alive_mask(up, &flat.valid[u][..len], &mut flat.mask[..len]);
+                &flat.mask[..len]
+            };
+            let args = SpringRow {
+                xp: [&x[0][..len], &x[1][..len], &x[2][..len]],
+                xq: [&x[0][o..o + len], &x[1][o..o + len], &x[2][o..o + len]],
+                vp: [&v[0][..len], &v[1][..len], &v[2][..len]],
+                vq: [&v[0][o..o + len], &v[1][o..o + len], &v[2][o..o + len]],
+                mask,
+                law: self.law(),
+                rest: up.rest,
+                limit: self.break_force,
+            };
+            let [fx, fy, fz] = &mut flat.force[u];
+            let sink = Put([&mut fx[..len], &mut fy[..len], &mut fz[..len]]);
+            over[u] = if axial {
+                spring_row::<true, true, _>(&args, sink)
+            } else {
+                spring_row::<true, false, _>(&args, sink)
+            };
+        }
+        // Stage 4's list, while the old positions are still there: the banded sweep's order.
+        let mut over_limit = Vec::new();
+        if over.iter().any(|&o| o) {
+            for r in 0..ny {
+                for (u, up) in ups.iter().enumerate() {
+                    if over[u] {
+                        self.tearing_in_row(up, r, x, &flat.valid[u], &mut over_limit);
+                    }
+                }
+            }
+        }
+        // Stage 2: each particle's spring forces, in the banded sweep's order: the far ends
+        // two rows up, then one row up, then the sources. The first of them writes the sums
+        // (as 0 − f and 0 + f: the bits of a sum started at 0). `h` is all zeros here (the
+        // update zeroes it).
+        let mut ops = std::mem::take(&mut flat.ops);
+        ops.clear();
+        for dj in [2, 1] {
+            ops.extend(
+                (0..ups.len())
+                    .filter(|&u| ups[u].dj == dj)
+                    .map(|u| (u, true)),
+            );
+        }
+        ops.extend((0..ups.len()).map(|u| (u, false)));
+        for (k, &(u, far)) in ops.iter().enumerate() {
+            let o = offset(&ups[u], nx);
+            for a in 0..3 {
+                let (acc, f) = (&mut flat.acc[a][..n], &flat.force[u][a][..n - o]);
+                let (dst, rest) = if far {
+                    let (low, dst) = acc.split_at_mut(o);
+                    (dst, low)
+                } else {
+                    let (dst, high) = acc.split_at_mut(n - o);
+                    (dst, high)
+                };
+                match (k == 0, far) {
+                    (true, true) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s = 0.0 - f),
+                    (true, false) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s = 0.0 + f),
+                    (false, true) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s -= f),
+                    (false, false) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s += f),
+                }
+                if k == 0 {
+                    rest.fill(0.0);
+                }
+            }
+        }
+        for (u, up) in ups.iter().enumerate().filter(|(_, up)| up.dj == 0) {
+            let o = offset(up, nx);
+            for a in 0..3 {
+                for (s, &f) in flat.h[a][o..n].iter_mut().zip(&flat.force[u][a]) {
+                    *s -= f;
+                }
+            }
+        }
+        flat.over = over;
+        flat.ops = ops;
+        // Stage 3: the list's row pass, row by row; the update, over the whole net; the rows'
+        // sums.
+        let mut contacts = 0;
+        let [ax, ay, az] = flat.acc.split_mut();
+        let [x0, x1, x2] = x.split_mut();
+        let [v0, v1, v2] = v.split_mut();
+        for (r, sum) in scratch.row_sums.iter_mut().enumerate() {
+            let s = r * nx..(r + 1) * nx;
+            let mut ball_force = [0.0; 3];
+            let row = Row {
+                p0: s.start,
+                x: [&x0[s.clone()], &x1[s.clone()], &x2[s.clone()]],
+                v: [&v0[s.clone()], &v1[s.clone()], &v2[s.clone()]],
+                ball,
+            };
+            contacts += terms.add_row(
+                &row,
+                [&mut ax[s.clone()], &mut ay[s.clone()], &mut az[s]],
+                &mut ball_force,
+            );
+            sum[4..].copy_from_slice(&ball_force);
+        }
+        let [hx, hy, hz] = flat.h.split_mut();
+        update(
+            [&ax[..n], &ay[..n], &az[..n]],
+            [&mut hx[..n], &mut hy[..n], &mut hz[..n]],
+            [&mut x0[..n], &mut x1[..n], &mut x2[..n]],
+            [&mut v0[..n], &mut v1[..n], &mut v2[..n]],
+            &inv_mass[..n],
+            terms.acceleration(),
+            dt,
+        );
+        let mut finite = true;
+        for (r, sum) in scratch.row_sums.iter_mut().enumerate() {
+            let s = r * nx..(r + 1) * nx;
+            let sums = row_sums(
+                [&x0[s.clone()], &x1[s.clone()], &x2[s.clone()]],
+                [&v0[s.clone()], &v1[s.clone()], &v2[s]],
+            );
+            finite &= sums.iter().all(|u| u.is_finite());
+            sum[..4].copy_from_slice(&sums);
+        }
+        scratch.ups = ups;
+        let mut rep = FusedReport::from_rows(&scratch.row_sums);
+        rep.contacts = contacts;
+        rep.over_limit = over_limit;
+        rep.finite = finite;
+        rep
+    }
+
+    /// `valid` with the family's broken springs cleared, into `mask` (spring t's alive bit
+    /// sits at its source, or at its far end for a family stored pointing down).
+    fn alive_mask(&self, up: &Up, valid: &[f64], mask: &mut [f64]) {
+        let nx = self.nx;
+        let fam = &self.families[up.fam];
+        for (r, (m, ok)) in mask.chunks_mut(nx).zip(valid.chunks(nx)).enumerate() {
+            let brow = if up.bit_at_target { r + up.dj } else { r };
+            if r + up.dj >= self.ny {
+                // Past the last row with far ends (the loop's last, partial row).
+                m.fill(0.0);
+                continue;
+            }
+            if fam.row_broken[brow] == 0 {
+                m.copy_from_slice(ok);
+                continue;
+            }
+            let words = &fam.alive[brow * fam.wpr..(brow + 1) * fam.wpr];
+            for (i, (m, &ok)) in m.iter_mut().zip(ok).enumerate() {
+                // The bit's column: the source's, or the far end's (valid where ok > 0).
+                let c = if up.bit_at_target {
+                    (i as isize + up.di).clamp(0, nx as isize - 1) as usize
+                } else {
+                    i
+                };
+                *m = ok * ((words[c >> 6] >> (c & 63)) & 1) as f64;
+            }
+        }
+    }
+
+    /// The springs of family `up` from row r whose elastic tension is over the break force,
+    /// pushed as (family, the particle that holds its alive bit).
+    fn tearing_in_row(
+        &self,
+        up: &Up,
+        r: usize,
+        x: &Vec3s,
+        valid: &[f64],
+        out: &mut Vec<(usize, usize)>,
+    ) {
+        let (nx, o) = (self.nx, offset(up, self.nx));
+        let fam = &self.families[up.fam];
+        let law = self.law();
+        for t in r * nx..((r + 1) * nx).min(self.len() - o) {
+            if valid[t] == 0.0 {
+                continue;
+            }
+            let bit = if up.bit_at_target { t + o } else { t };
+            if !fam.is_alive(bit % nx, bit / nx) {
+                continue;
+            }
+            let d = [
+                x[0][t + o] - x[0][t],
+                x[1][t + o] - x[1][t],
+                x[2][t + o] - x[2][t],
+            ];
+            if law.tears(super::spring::length(d), up.rest, self.break_force) {
+                out.push((up.fam, bit));
+            }
+        }
+    }
+}
