@@ -821,6 +821,23 @@ mod tests {
                 expect.sort();
                 assert!(!expect.is_empty());
                 assert_eq!(over, expect, "{rows} rows per band");
+                // The watch's sums: Σ|v|² and Σx of the new state.
+                let v2: f64 = (0..n)
+                    .map(|p| (0..3).map(|a| vo[a][p].powi(2)).sum::<f64>())
+                    .sum();
+                assert!(
+                    (rep.v2 - v2).abs() < 1e-12 * v2,
+                    "{rows} rows: {} {v2}",
+                    rep.v2
+                );
+                for a in 0..3 {
+                    let sx: f64 = xo[a][..n].iter().sum();
+                    let scale: f64 = xo[a][..n].iter().map(|x| x.abs()).sum();
+                    assert!(
+                        (rep.sx[a] - sx).abs() < 1e-12 * scale,
+                        "{rows} rows, axis {a}"
+                    );
+                }
                 let sums = [rep.v2, rep.sx[0], rep.sx[1], rep.sx[2]];
                 let bits: Vec<u64> = xo
                     .iter()
@@ -843,8 +860,35 @@ mod tests {
 
     #[test]
     fn non_finite_input_is_reported() {
-        let (net, mut x, v, w, contact, ball) = setup(DampingMode::Relative, true);
-        x[1][100] = f64::NAN;
+        let (net, x, v, w, contact, ball) = setup(DampingMode::Relative, true);
+        // A NaN position, an infinite velocity; the default scratch (the flat sweep for this
+        // net where the build has it) and the banded one.
+        for (axis, p, bad) in [(1, 100, f64::NAN), (0, 500, f64::INFINITY)] {
+            for banded in [false, true] {
+                let (mut xo, mut vo) = (x.clone(), v.clone());
+                if axis == 1 {
+                    xo[axis][p] = bad;
+                } else {
+                    vo[axis][p] = bad;
+                }
+                let mut sc = if banded {
+                    FusedScratch::with_band_rows(5)
+                } else {
+                    FusedScratch::default()
+                };
+                let rep = net.fused_symplectic_step(
+                    &mut xo,
+                    &mut vo,
+                    &w,
+                    &list(&contact, [0.0; 3]),
+                    ball,
+                    1e-3,
+                    &mut sc,
+                );
+                assert!(!rep.finite, "{bad} at {p}, banded {banded}");
+            }
+        }
+        // And a finite state is finite.
         let (mut xo, mut vo) = (x.clone(), v.clone());
         let rep = net.fused_symplectic_step(
             &mut xo,
@@ -855,6 +899,6 @@ mod tests {
             1e-3,
             &mut FusedScratch::default(),
         );
-        assert!(!rep.finite);
+        assert!(rep.finite);
     }
 }
