@@ -114,6 +114,8 @@ pub struct ImplicitEuler {
     partials: Vec<f64>,
     /// The ball row's partial sums.
     ball_partials: Vec<[f64; 3]>,
+    /// Partial sums of the CG update's two reductions (r·r, r·z).
+    partials2: Vec<[f64; 2]>,
 }
 
 impl ImplicitEuler {
@@ -148,21 +150,9 @@ impl ImplicitEuler {
 
     /// One linearised backward-Euler step of `h` on `s` (net particles then the ball).
     pub fn step(&mut self, sys: &ImplicitSystem, s: &mut State, h: f64) -> CgReport {
-        let n_all = s.len();
         let n = sys.net.len();
-        debug_assert_eq!(n_all, n + 1);
-        self.resize(n_all);
-        if self.blocks.len() != sys.net.families.len()
-            || self.blocks.first().is_some_and(|b| b[0].len() != n)
-        {
-            self.blocks = (0..sys.net.families.len())
-                .map(|_| [(); 5].map(|_| vec![0.0; n]))
-                .collect();
-        }
-        for (m, &w) in self.mass.iter_mut().zip(sys.inv_mass) {
-            *m = if w > 0.0 { 1.0 / w } else { 0.0 };
-        }
-        self.assemble(sys, &s.x, h);
+        debug_assert_eq!(s.len(), n + 1);
+        self.prepare(sys, &s.x, h);
 
         // b = M v0 + h (elastic + contact + gravity forces).
         for a in self.b.iter_mut() {
@@ -213,15 +203,18 @@ impl ImplicitEuler {
                     break; // not positive: the system lost definiteness (non-finite state)
                 }
                 let alpha = rz / pq;
-                axpy3(&mut s.v, alpha, &self.p);
-                axpy3(&mut self.r, -alpha, &self.q);
-                rnorm = dot(&self.r, &self.r, &mut self.partials).sqrt();
+                // v += α p, r −= α q, |r|², z = D⁻¹ r and r·z in one pass.
+                let (rr, rz_new) = cg_update(
+                    [&mut s.v, &mut self.r, &mut self.z],
+                    [&self.p, &self.q, &self.inv_diag],
+                    alpha,
+                    &mut self.partials2,
+                );
+                rnorm = rr.sqrt();
                 if rnorm <= sys.tolerance * r0 {
                     report.converged = true;
                     break;
                 }
-                precondition(&mut self.z, &self.inv_diag, &self.r);
-                let rz_new = dot(&self.r, &self.z, &mut self.partials);
                 let beta = rz_new / rz;
                 rz = rz_new;
                 xpby3(&mut self.p, &self.z, beta);
@@ -231,6 +224,24 @@ impl ImplicitEuler {
         // x1 = x0 + h v1.
         crate::integrate::axpy(&mut s.x, h, &s.v);
         report
+    }
+
+    /// The buffers sized for the net and the ball, the masses, and the system's blocks and
+    /// preconditioner at positions `x` ([`ImplicitEuler::assemble`]).
+    fn prepare(&mut self, sys: &ImplicitSystem, x: &Vec3s, h: f64) {
+        let n = sys.net.len();
+        self.resize(n + 1);
+        if self.blocks.len() != sys.net.families.len()
+            || self.blocks.first().is_some_and(|b| b[0].len() != n)
+        {
+            self.blocks = (0..sys.net.families.len())
+                .map(|_| [(); 5].map(|_| vec![0.0; n]))
+                .collect();
+        }
+        for (m, &w) in self.mass.iter_mut().zip(sys.inv_mass) {
+            *m = if w > 0.0 { 1.0 / w } else { 0.0 };
+        }
+        self.assemble(sys, x, h);
     }
 
     /// Fills the spring and contact blocks and the preconditioner at positions `x`.
@@ -283,65 +294,100 @@ impl ImplicitEuler {
         self.active.extend(
             (0..n).filter(|&a| live(&self.points.to_ball[a]) || live(&self.points.to_ground[a])),
         );
-        // Jacobi preconditioner: 1 / diag(A).
-        let diag = |a: usize, out: &mut [f64; 3]| {
-            *out = [0.0; 3];
-            if self.mass[a] == 0.0 {
-                return;
-            }
-            let mut dsum = [self.mass[a]; 3];
-            let mut add = |blk: [f64; 5]| {
-                for ax in 0..3 {
-                    dsum[ax] += blk[3] + blk[4] * blk[ax] * blk[ax];
+        // Jacobi preconditioner: 1 / diag(A), row by row: M, then for each family the
+        // springs whose source end is in the row and those whose far end is (each particle's
+        // terms in the order of a loop over its own springs, as in `apply`), then the list's
+        // blocks; 0 for a pinned particle.
+        let mass = &self.mass;
+        let (blocks, points) = (&self.blocks, &self.points);
+        let row = |j: usize, mut o: [&mut [f64]; 3]| {
+            let base = j * nx;
+            let mut d: [[f64; 64]; 3] = [[0.0; 64]; 3];
+            // In pieces of 64 columns, so the sums stay in registers and L1.
+            for s0 in (0..nx).step_by(64) {
+                let s1 = (s0 + 64).min(nx);
+                let w = s1 - s0;
+                for d in d.iter_mut() {
+                    d[..w].copy_from_slice(&mass[base + s0..base + s1]);
                 }
-            };
-            if a < n {
-                let (i, j) = ((a % nx) as isize, (a / nx) as isize);
-                for (fam, blocks) in net.families.iter().zip(&self.blocks) {
-                    for sgn in [1isize, -1] {
-                        let (qi, qj) = (i + sgn * fam.di, j + sgn * fam.dj);
-                        if qi < 0 || qj < 0 || qi >= nx as isize || qj >= ny as isize {
+                for (fam, fb) in net.families.iter().zip(blocks) {
+                    let (di, dj) = (fam.di, fam.dj);
+                    let c0 = (-di).max(0) as usize;
+                    let c1 = (nx as isize - di).min(nx as isize).max(0) as usize;
+                    for (end, source) in [(j as isize + dj, true), (j as isize - dj, false)] {
+                        if end < 0 || end >= ny as isize || c0 >= c1 {
                             continue;
                         }
-                        let src = if sgn == 1 {
-                            a
+                        // Columns of this row in the piece with such a spring, and where its
+                        // block is (the source end's).
+                        let (ca, shift) = if source {
+                            (c0, 0isize)
                         } else {
-                            qj as usize * nx + qi as usize
+                            ((c0 as isize + di) as usize, -di)
                         };
-                        add(blocks.each_ref().map(|c| c[src]));
+                        let (lo, hi) = (ca.max(s0), (ca + (c1 - c0)).min(s1));
+                        if lo >= hi {
+                            continue;
+                        }
+                        let row_b = if source { base } else { end as usize * nx };
+                        let src = (row_b as isize + lo as isize + shift) as usize;
+                        let len = hi - lo;
+                        let [u0, u1, u2, ci, cu] = std::array::from_fn(|k| &fb[k][src..src + len]);
+                        for (ax, u) in [u0, u1, u2].into_iter().enumerate() {
+                            let dd = &mut d[ax][lo - s0..hi - s0];
+                            for t in 0..len {
+                                dd[t] += ci[t] + cu[t] * u[t] * u[t];
+                            }
+                        }
                     }
                 }
-                add(self.points.to_ball[a]);
-                add(self.points.to_ground[a]);
-            } else {
-                for cb in &self.points.to_ball[..n] {
-                    add(*cb);
+                for i in s0..s1 {
+                    let a = base + i;
+                    for blk in [&points.to_ball[a], &points.to_ground[a]] {
+                        for (ax, d) in d.iter_mut().enumerate() {
+                            d[i - s0] += blk[3] + blk[4] * blk[ax] * blk[ax];
+                        }
+                    }
                 }
-                // A term holding the ball itself (a hand): its block to a fixed point.
-                add(self.points.to_ground[n]);
-            }
-            for ax in 0..3 {
-                out[ax] = 1.0 / dsum[ax];
+                for (ax, o) in o.iter_mut().enumerate() {
+                    for i in s0..s1 {
+                        o[i] = if mass[base + i] == 0.0 {
+                            0.0
+                        } else {
+                            1.0 / d[ax][i - s0]
+                        };
+                    }
+                }
             }
         };
         let [dx, dy, dz] = self.inv_diag.split_mut();
-        let fill_range = |base: usize, ox: &mut [f64], oy: &mut [f64], oz: &mut [f64]| {
-            let mut tmp = [0.0; 3];
-            for t in 0..ox.len() {
-                diag(base + t, &mut tmp);
-                ox[t] = tmp[0];
-                oy[t] = tmp[1];
-                oz[t] = tmp[2];
-            }
-        };
         if parallel {
-            dx.par_chunks_mut(CHUNK)
-                .zip(dy.par_chunks_mut(CHUNK))
-                .zip(dz.par_chunks_mut(CHUNK))
+            dx[..n]
+                .par_chunks_mut(nx)
+                .zip(dy[..n].par_chunks_mut(nx))
+                .zip(dz[..n].par_chunks_mut(nx))
                 .enumerate()
-                .for_each(|(c, ((x, y), z))| fill_range(c * CHUNK, x, y, z));
+                .for_each(|(j, ((x, y), z))| row(j, [x, y, z]));
         } else {
-            fill_range(0, dx, dy, dz);
+            for (j, ((x, y), z)) in dx[..n]
+                .chunks_mut(nx)
+                .zip(dy[..n].chunks_mut(nx))
+                .zip(dz[..n].chunks_mut(nx))
+                .enumerate()
+            {
+                row(j, [x, y, z]);
+            }
+        }
+        // The ball's row: its mass, every contact block, and a term holding the ball itself
+        // (a hand: its block to a fixed point).
+        let mut dsum = [mass[n]; 3];
+        for blk in points.to_ball[..n].iter().chain([&points.to_ground[n]]) {
+            for (ax, d) in dsum.iter_mut().enumerate() {
+                *d += blk[3] + blk[4] * blk[ax] * blk[ax];
+            }
+        }
+        for (ax, o) in [dx, dy, dz].into_iter().enumerate() {
+            o[n] = if mass[n] == 0.0 { 0.0 } else { 1.0 / dsum[ax] };
         }
     }
 
@@ -535,6 +581,95 @@ fn dot(u: &Vec3s, w: &Vec3s, partials: &mut [f64]) -> f64 {
     partials[..chunks].iter().sum()
 }
 
+/// One pass of a CG iteration after the product: `v += α p`, `r −= α q`, `z = D⁻¹ r` (with
+/// `[v, r, z]` and `[p, q, D⁻¹]`), returning `(r·r, r·z)` of the new r. The same arithmetic and
+/// the same chunked sums as the separate passes (`axpy`, `dot`, `precondition`), so the same
+/// bits, in one read of each vector and one parallel dispatch instead of six.
+fn cg_update(
+    out: [&mut Vec3s; 3],
+    inp: [&Vec3s; 3],
+    alpha: f64,
+    partials: &mut Vec<[f64; 2]>,
+) -> (f64, f64) {
+    let [v, r, z] = out;
+    let [p, q, d] = inp;
+    let len = v[0].len();
+    let chunks = len.div_ceil(CHUNK);
+    partials.resize(chunks, [0.0; 2]);
+    let [v0, v1, v2] = v.split_mut();
+    let [r0, r1, r2] = r.split_mut();
+    let [z0, z1, z2] = z.split_mut();
+    type Chunk<'a> = ((&'a mut [f64], &'a mut [f64]), &'a mut [f64]);
+    let part = |c: usize, axes: [Chunk; 3]| -> [f64; 2] {
+        let base = c * CHUNK;
+        let (mut rr, mut rz) = (0.0, 0.0);
+        let mut rz_axes = [0.0; 3];
+        for (ax, ((v, r), z)) in axes.into_iter().enumerate() {
+            let span = base..base + v.len();
+            let (p, q, d) = (&p[ax][span.clone()], &q[ax][span.clone()], &d[ax][span]);
+            v.iter_mut().zip(p).for_each(|(y, x)| *y += alpha * x);
+            r.iter_mut().zip(q).for_each(|(y, x)| *y += -alpha * x);
+            rr += r.iter().map(|x| x * x).sum::<f64>();
+            z.iter_mut()
+                .zip(d)
+                .zip(r.iter())
+                .for_each(|((z, d), r)| *z = d * r);
+            rz_axes[ax] = r.iter().zip(z.iter()).map(|(x, y)| x * y).sum::<f64>();
+        }
+        for s in rz_axes {
+            rz += s;
+        }
+        [rr, rz]
+    };
+    if len >= PARALLEL_THRESHOLD {
+        partials
+            .par_iter_mut()
+            .zip(
+                v0.par_chunks_mut(CHUNK)
+                    .zip(r0.par_chunks_mut(CHUNK))
+                    .zip(z0.par_chunks_mut(CHUNK)),
+            )
+            .zip(
+                v1.par_chunks_mut(CHUNK)
+                    .zip(r1.par_chunks_mut(CHUNK))
+                    .zip(z1.par_chunks_mut(CHUNK)),
+            )
+            .zip(
+                v2.par_chunks_mut(CHUNK)
+                    .zip(r2.par_chunks_mut(CHUNK))
+                    .zip(z2.par_chunks_mut(CHUNK)),
+            )
+            .enumerate()
+            .for_each(|(c, (((o, a0), a1), a2))| *o = part(c, [a0, a1, a2]));
+    } else {
+        for (c, (((o, a0), a1), a2)) in partials
+            .iter_mut()
+            .zip(
+                v0.chunks_mut(CHUNK)
+                    .zip(r0.chunks_mut(CHUNK))
+                    .zip(z0.chunks_mut(CHUNK)),
+            )
+            .zip(
+                v1.chunks_mut(CHUNK)
+                    .zip(r1.chunks_mut(CHUNK))
+                    .zip(z1.chunks_mut(CHUNK)),
+            )
+            .zip(
+                v2.chunks_mut(CHUNK)
+                    .zip(r2.chunks_mut(CHUNK))
+                    .zip(z2.chunks_mut(CHUNK)),
+            )
+            .enumerate()
+        {
+            *o = part(c, [a0, a1, a2]);
+        }
+    }
+    (
+        partials.iter().map(|p| p[0]).sum(),
+        partials.iter().map(|p| p[1]).sum(),
+    )
+}
+
 /// Element-wise kernels on [`Vec3s`]; each entry is independent, so splitting is free.
 fn zip_map(out: &mut Vec3s, f: impl Fn(usize, usize, &mut f64) + Sync) {
     let n = out[0].len();
@@ -567,11 +702,84 @@ fn copy3(out: &mut Vec3s, a: &Vec3s) {
     }
 }
 
-fn axpy3(y: &mut Vec3s, s: f64, x: &Vec3s) {
-    crate::integrate::axpy(y, s, x);
-}
-
 /// `p = z + beta p`.
 fn xpby3(p: &mut Vec3s, z: &Vec3s, beta: f64) {
     zip_map(p, |ax, i, o| *o = z[ax][i] + beta * *o);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::{Contact, ContactConfig};
+    use crate::forces::{ForceList, Gravity};
+    use crate::net::{Layout, NetConfig, Pinned};
+
+    /// The Jacobi preconditioner is 1 / diag(A), each diagonal entry measured independently
+    /// as e_iᵀ A e_i through the product, on a net with every family, broken springs, pinned
+    /// corners and contact springs pushing on the ball (whose row sums them all).
+    #[test]
+    fn the_preconditioner_is_the_inverse_diagonal_of_the_product() {
+        let cfg = NetConfig {
+            nodes: [7, 6],
+            spacing: [2.0, 1.5],
+            layout: Layout::StructuralShearBend,
+            pinned: Pinned::Corners,
+            ..NetConfig::default()
+        };
+        let mut net = Net::new(&cfg);
+        for (f, (i, j)) in [(0, (2, 3)), (3, (4, 2)), (4, (1, 1)), (5, (6, 0))] {
+            net.families[f].cut(i, j);
+        }
+        let n = net.len();
+        let rest = net.rest_positions();
+        let mut x = zeros3(n + 1);
+        for a in 0..3 {
+            for p in 0..n {
+                // A deterministic bend, so no two springs share a direction.
+                x[a][p] = rest[a][p] + 0.2 * ((p * (a + 3)) as f64).sin();
+            }
+        }
+        x[2][n] = 1.0;
+        let mut inv_mass: Vec<f64> = net
+            .pinned
+            .iter()
+            .map(|&p| if p { 0.0 } else { 10.0 })
+            .collect();
+        inv_mass.push(2.0);
+        let forces = ForceList {
+            gravity: Gravity {
+                acceleration: [0.0, -9.81, 0.0],
+            },
+            contact: Contact::new(&ContactConfig {
+                activation_distance: 6.0,
+                rest_length: 6.0,
+                ..ContactConfig::default()
+            }),
+            extra: Vec::new(),
+        };
+        let sys = ImplicitSystem {
+            net: &net,
+            forces: &forces,
+            inv_mass: &inv_mass,
+            tolerance: 1e-10,
+            max_iterations: 100,
+        };
+        let mut ie = ImplicitEuler::new(n + 1);
+        ie.prepare(&sys, &x, 1e-2);
+        assert!(!ie.active.is_empty(), "the test should make contact blocks");
+        for a in 0..=n {
+            for ax in 0..3 {
+                let mut e = zeros3(n + 1);
+                e[ax][a] = 1.0;
+                ie.apply(&sys, &e);
+                let diag = ie.q[ax][a];
+                let want = if inv_mass[a] == 0.0 { 0.0 } else { 1.0 / diag };
+                let got = ie.inv_diag[ax][a];
+                assert!(
+                    (got - want).abs() <= 1e-12 * want.abs(),
+                    "particle {a} axis {ax}: {got} against 1 / {diag}"
+                );
+            }
+        }
+    }
 }

@@ -146,7 +146,12 @@ impl SpringLaw {
         let (k, kd) = (self.stiffness, self.damping);
         let l = length(d);
         let (u, t) = if l > 0.0 {
-            ([d[0] / l, d[1] / l, d[2] / l], (1.0 - rest / l).max(0.0))
+            // One division: the direction and the stretch both from 1/l.
+            let inv_l = 1.0 / l;
+            (
+                [d[0] * inv_l, d[1] * inv_l, d[2] * inv_l],
+                (1.0 - rest * inv_l).max(0.0),
+            )
         } else {
             ([0.0; 3], 0.0)
         };
