@@ -16,13 +16,14 @@
 //!    at the update (the banded sweep's `h` row). ±0 from a masked spring changes no sum (a
 //!    sum that starts at +0 never becomes −0).
 //! 3. Row by row, the force list's row pass ([`ForceTerm::add_row`]); then the update of the
-//!    whole net at once ([`super::fused::update`], the banded sweep's own, particle by
-//!    particle), and each row's sums ([`super::fused::row_sums`]).
+//!    whole net at once ([`super::update::update`], the banded sweep's own, particle by
+//!    particle), and each row's sums ([`super::update::row_sums`]).
 //! 4. The tension check, where a family's loop found a spring possibly over the limit: each
 //!    spring exactly, in the banded sweep's order (row, family, column).
 
-use super::fused::{row_sums, update, FusedReport, FusedScratch, Up};
+use super::fused::{FusedReport, FusedScratch, Up};
 use super::kernel::{spring_row, Put, SpringRow};
+use super::update::{row_sums, update};
 use super::{DampingMode, Net};
 use crate::term::{ForceTerm, Row};
 use crate::Vec3s;
@@ -32,10 +33,11 @@ use crate::Vec3s;
 /// bench`, this module's A/B): at 64 × 64 it is still ahead of the banded sweep.
 pub(super) const FLAT_LIMIT: usize = 4096;
 
-/// Whether a net of nx × ny particles takes the flat sweep: at most [`FLAT_LIMIT`] particles
-/// and at least 3 along x (so every family's offset o is positive).
+/// Whether a net of nx × ny particles takes the flat sweep: at most [`FLAT_LIMIT`] particles.
+/// (Any shape `net.nodes` allows, at least 2 × 2: a family's offset o = dj·nx + di is then
+/// positive.)
 pub(super) fn fits(nx: usize, ny: usize) -> bool {
-    nx >= 3 && nx * ny <= FLAT_LIMIT
+    nx * ny <= FLAT_LIMIT
 }
 
 /// The flat sweep's buffers, kept between steps.
@@ -43,14 +45,16 @@ pub(super) fn fits(nx: usize, ny: usize) -> bool {
 pub(crate) struct FlatScratch {
     nx: usize,
     ny: usize,
+    /// The families' offsets (di, dj) the buffers were made for.
+    offsets: Vec<(isize, usize)>,
     /// Per family (pointing up): the force of spring t on its source end, per axis.
-    force: Vec<[Vec<f64>; 3]>,
+    pub(super) force: Vec<[Vec<f64>; 3]>,
     /// Per family: 1 where spring t has a far end on the grid, 0 where not.
-    valid: Vec<Vec<f64>>,
+    pub(super) valid: Vec<Vec<f64>>,
     /// A family's mask with its broken springs cleared (families with broken springs).
     mask: Vec<f64>,
     /// The particles' summed spring forces, and the in-row springs' far ends (`h`).
-    acc: Vec3s,
+    pub(super) acc: Vec3s,
     h: Vec3s,
     /// Per family: whether its loop found a spring possibly over the limit.
     over: Vec<bool>,
@@ -60,9 +64,16 @@ pub(crate) struct FlatScratch {
 
 impl FlatScratch {
     fn fit(&mut self, nx: usize, ny: usize, ups: &[Up]) {
-        if self.nx == nx && self.ny == ny && self.force.len() == ups.len() {
+        let same_families = self.offsets.len() == ups.len()
+            && self
+                .offsets
+                .iter()
+                .zip(ups)
+                .all(|(&o, up)| o == (up.di, up.dj));
+        if self.nx == nx && self.ny == ny && same_families {
             return;
         }
+        self.offsets = ups.iter().map(|up| (up.di, up.dj)).collect();
         let n = nx * ny;
         self.nx = nx;
         self.ny = ny;
@@ -160,7 +171,7 @@ impl Net {
         }
         // Stage 2: each particle's spring forces, in the banded sweep's order: the far ends
         // two rows up, then one row up, then the sources. The first of them writes the sums
-        // (as 0 − f and 0 + f: the bits of a sum started at 0). `h` is all zeros here (the
+        // (as 0 − f: the bits of a sum started at 0). `h` is all zeros here (the
         // update zeroes it).
         let mut ops = std::mem::take(&mut flat.ops);
         ops.clear();
@@ -171,6 +182,12 @@ impl Net {
                     .map(|u| (u, true)),
             );
         }
+        // Every layout has a family pointing up a row (structural, shear and bend each do), so
+        // the first sum is of far ends.
+        assert!(
+            ops.first().is_some_and(|o| o.1),
+            "a net without upward springs"
+        );
         ops.extend((0..ups.len()).map(|u| (u, false)));
         for (k, &(u, far)) in ops.iter().enumerate() {
             let o = offset(&ups[u], nx);
@@ -184,8 +201,7 @@ impl Net {
                     (dst, high)
                 };
                 match (k == 0, far) {
-                    (true, true) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s = 0.0 - f),
-                    (true, false) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s = 0.0 + f),
+                    (true, _) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s = 0.0 - f),
                     (false, true) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s -= f),
                     (false, false) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s += f),
                 }

@@ -19,6 +19,7 @@
 use rayon::prelude::*;
 
 use super::kernel::{spring_row, Both, Sink, SpringRow, Src, Tgt};
+use super::update::update_row;
 use super::Net;
 use crate::net::DampingMode;
 use crate::term::{ForceTerm, Row};
@@ -161,30 +162,28 @@ impl FusedScratch {
 }
 
 impl Net {
-    fn up_families(&self) -> Vec<Up> {
-        self.families
-            .iter()
-            .enumerate()
-            .map(|(fam, f)| {
-                if f.dj < 0 {
-                    Up {
-                        fam,
-                        di: -f.di,
-                        dj: (-f.dj) as usize,
-                        rest: f.rest_length,
-                        bit_at_target: true,
-                    }
-                } else {
-                    Up {
-                        fam,
-                        di: f.di,
-                        dj: f.dj as usize,
-                        rest: f.rest_length,
-                        bit_at_target: false,
-                    }
+    /// The families pointing upward, into `out` (kept between steps: no allocation).
+    fn up_families(&self, out: &mut Vec<Up>) {
+        out.clear();
+        out.extend(self.families.iter().enumerate().map(|(fam, f)| {
+            if f.dj < 0 {
+                Up {
+                    fam,
+                    di: -f.di,
+                    dj: (-f.dj) as usize,
+                    rest: f.rest_length,
+                    bit_at_target: true,
                 }
-            })
-            .collect()
+            } else {
+                Up {
+                    fam,
+                    di: f.di,
+                    dj: f.dj as usize,
+                    rest: f.rest_length,
+                    bit_at_target: false,
+                }
+            }
+        }));
     }
 
     /// One symplectic-Euler step of the net's particles `0..len()`, in place:
@@ -207,9 +206,8 @@ impl Net {
     ) -> FusedReport {
         let gravity = terms.acceleration();
         let (nx, ny) = (self.nx, self.ny);
-        if scratch.ups.len() != self.families.len() {
-            scratch.ups = self.up_families();
-        }
+        // From the net every step (a few families): a scratch may serve another net next.
+        self.up_families(&mut scratch.ups);
         #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
         if !scratch.fixed && super::flat::fits(nx, ny) {
             if scratch.row_sums.len() != ny {
@@ -548,90 +546,6 @@ impl Net {
     }
 }
 
-/// Gravity and the symplectic-Euler update of one row in place (see [`update`]), and the row's
-/// sums ([`row_sums`]) while it is in cache.
-#[inline(always)]
-pub(super) fn update_row(
-    f: [&[f64]; 3],
-    h: [&mut [f64]; 3],
-    x: [&mut [f64]; 3],
-    v: [&mut [f64]; 3],
-    w: &[f64],
-    gravity: [f64; 3],
-    dt: f64,
-) -> [f64; 4] {
-    let [x0, x1, x2] = x;
-    let [v0, v1, v2] = v;
-    update(
-        f,
-        h,
-        [&mut *x0, &mut *x1, &mut *x2],
-        [&mut *v0, &mut *v1, &mut *v2],
-        w,
-        gravity,
-        dt,
-    );
-    row_sums([x0, x1, x2], [v0, v1, v2])
-}
-
-/// Gravity and the symplectic-Euler update of particles in place: v ← v + dt ((f + h) w + g)
-/// (g only where w > 0), x ← x + dt v; `h` (the far ends' forces of in-row springs) is zeroed
-/// for the next step. Each particle on its own: any span of particles gives the same bits.
-#[inline(always)]
-pub(super) fn update(
-    f: [&[f64]; 3],
-    h: [&mut [f64]; 3],
-    x: [&mut [f64]; 3],
-    v: [&mut [f64]; 3],
-    w: &[f64],
-    gravity: [f64; 3],
-    dt: f64,
-) {
-    let n = w.len();
-    for (a, ((h, xs), vs)) in h.into_iter().zip(x).zip(v).enumerate() {
-        let g = gravity[a];
-        let f = &f[a][..n];
-        let (h, xs, vs) = (&mut h[..n], &mut xs[..n], &mut vs[..n]);
-        // Two simple passes (in L1 by now), each of which vectorises.
-        for (((v, &f), h), &w) in vs.iter_mut().zip(f).zip(h.iter_mut()).zip(w) {
-            let gs = if w > 0.0 { g } else { 0.0 };
-            *v += dt * ((f + *h) * w + gs);
-            *h = 0.0;
-        }
-        for (x, &v) in xs.iter_mut().zip(vs.iter()) {
-            *x += dt * v;
-        }
-    }
-}
-
-/// A row's Σ|v|² and Σx per axis: eight lanes from the row's start in a fixed order, so they
-/// vectorise and give the same bits whatever the thread count. They also stand for the finite
-/// check: a NaN or an infinity in the row makes them non-finite (v² ≥ 0 never cancels; so do
-/// |v| > 1e154 and an overflowing Σx, which only an exploded state reaches).
-#[inline(always)]
-pub(super) fn row_sums(x: [&[f64]; 3], v: [&[f64]; 3]) -> [f64; 4] {
-    let nx = x[0].len();
-    let mut v2 = [0.0f64; 8];
-    let mut sx = [[0.0f64; 8]; 3];
-    for (a, (xs, vs)) in x.into_iter().zip(v).enumerate() {
-        let (xs, vs) = (&xs[..nx], &vs[..nx]);
-        let lanes = &mut sx[a];
-        let full = nx - nx % 8;
-        for (xs, vs) in xs[..full].chunks_exact(8).zip(vs[..full].chunks_exact(8)) {
-            for l in 0..8 {
-                v2[l] += vs[l] * vs[l];
-                lanes[l] += xs[l];
-            }
-        }
-        for i in full..nx {
-            v2[i - full] += vs[i] * vs[i];
-            lanes[i - full] += xs[i];
-        }
-    }
-    let sx = sx.map(|l| lane_sum(&l));
-    [lane_sum(&v2), sx[0], sx[1], sx[2]]
-}
-
 /// The rows a band reads: its own (row b0 first) and its ghost rows (b0 − 2, b0 − 1, b1,
 /// b1 + 1), for x0, x1, x2, v0, v1, v2.
 struct Rows<'a> {
@@ -656,12 +570,6 @@ impl Rows<'_> {
         };
         std::array::from_fn(|a| &src[a][o..o + nx])
     }
-}
-
-/// Sum of eight lanes in a fixed tree order.
-#[inline(always)]
-fn lane_sum(l: &[f64; 8]) -> f64 {
-    ((l[0] + l[1]) + (l[2] + l[3])) + ((l[4] + l[5]) + (l[6] + l[7]))
 }
 
 /// Where the forces of springs t..t + 8 go, eight lanes at a time (AVX-512 builds).
@@ -689,216 +597,5 @@ fn springs<S: Sink + Wide>(a: &SpringRow, intact: bool, axial: bool, sink: S) ->
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::contact::{Contact, ContactConfig};
-    use crate::net::{Layout, NetConfig, Pinned};
-
-    fn list(contact: &Contact, g: [f64; 3]) -> crate::forces::ForceList {
-        crate::forces::ForceList {
-            gravity: crate::forces::Gravity { acceleration: g },
-            contact: contact.clone(),
-            extra: Vec::new(),
-        }
-    }
-
-    /// A small deterministic generator for test states.
-    struct Lcg(u64);
-    impl Lcg {
-        fn next(&mut self) -> f64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        }
-    }
-
-    fn setup(mode: DampingMode, cut: bool) -> (Net, Vec3s, Vec3s, Vec<f64>, Contact, [f64; 3]) {
-        let cfg = NetConfig {
-            nodes: [37, 29],
-            spacing: [2.0, 1.5],
-            layout: Layout::StructuralShearBend,
-            pinned: Pinned::Corners,
-            damping_mode: mode,
-            break_force: 30.0,
-            ..NetConfig::default()
-        };
-        let mut net = Net::new(&cfg);
-        let mut rng = Lcg(7);
-        let mut x = net.rest_positions();
-        let mut v = crate::integrate::zeros3(net.len());
-        for a in 0..3 {
-            for p in 0..net.len() {
-                x[a][p] += 0.3 * rng.next();
-                v[a][p] = rng.next();
-            }
-        }
-        // Break a scattered set of springs so the masked paths run (without: every row takes
-        // the fast path, AVX-512 where the build has it).
-        if cut {
-            for f in 0..net.families.len() {
-                for p in (f * 7..net.len()).step_by(53) {
-                    net.families[f].cut(p % net.nx, p / net.nx);
-                }
-            }
-        }
-        let inv_mass: Vec<f64> = net
-            .pinned
-            .iter()
-            .map(|&p| if p { 0.0 } else { 10.0 })
-            .collect();
-        let contact = Contact::new(&ContactConfig {
-            activation_distance: 6.0,
-            rest_length: 6.0,
-            ..ContactConfig::default()
-        });
-        (net, x, v, inv_mass, contact, [1.0, 0.5, 3.0])
-    }
-
-    #[test]
-    fn fused_step_matches_the_reference_and_is_independent_of_bands() {
-        for (mode, cut) in [
-            (DampingMode::Relative, true),
-            (DampingMode::Axial, true),
-            (DampingMode::Relative, false),
-        ] {
-            let (net, x, v, w, contact, ball) = setup(mode, cut);
-            let n = net.len();
-            let (dt, g) = (1e-3, [0.0, -9.81, 0.0]);
-            // Reference: the gather kernel plus the contact pass, then symplectic Euler.
-            let mut xb = crate::integrate::zeros3(n + 1);
-            for a in 0..3 {
-                xb[a][..n].copy_from_slice(&x[a]);
-                xb[a][n] = ball[a];
-            }
-            let mut f = crate::integrate::zeros3(n + 1);
-            net.add_spring_forces(&x, &v, &mut f);
-            let contacts = contact.add_forces(&xb, n, &mut f);
-            assert!(contacts > 0, "the test should exercise contacts");
-            let mut results = Vec::new();
-            // 0: the default scratch, which takes the flat sweep for this small net (builds
-            // without AVX-512: `flat.rs`) and must give the banded sweep's bits.
-            for rows in [29, 0, 1, 2, 5, 8] {
-                let (mut xo, mut vo) = (x.clone(), v.clone());
-                let mut sc = if rows == 0 {
-                    FusedScratch::default()
-                } else {
-                    FusedScratch::with_band_rows(rows)
-                };
-                let rep = net.fused_symplectic_step(
-                    &mut xo,
-                    &mut vo,
-                    &w,
-                    &list(&contact, g),
-                    ball,
-                    dt,
-                    &mut sc,
-                );
-                assert_eq!(rep.contacts, contacts);
-                assert!(rep.finite);
-                for a in 0..3 {
-                    assert!((rep.ball_force[a] - f[a][n]).abs() < 1e-9 * (1.0 + f[a][n].abs()));
-                    for p in 0..n {
-                        let acc = if w[p] > 0.0 {
-                            f[a][p] * w[p] + g[a]
-                        } else {
-                            0.0
-                        };
-                        let vn = v[a][p] + dt * acc;
-                        assert!(
-                            (vo[a][p] - vn).abs() < 1e-12 * (1.0 + vn.abs()),
-                            "{mode:?} axis {a} particle {p}"
-                        );
-                        assert!(
-                            (xo[a][p] - (x[a][p] + dt * vn)).abs() < 1e-12 * (1.0 + x[a][p].abs())
-                        );
-                    }
-                }
-                let mut over = rep.over_limit.clone();
-                over.sort();
-                let mut expect = net.over_limit(&x);
-                expect.sort();
-                assert!(!expect.is_empty());
-                assert_eq!(over, expect, "{rows} rows per band");
-                // The watch's sums: Σ|v|² and Σx of the new state.
-                let v2: f64 = (0..n)
-                    .map(|p| (0..3).map(|a| vo[a][p].powi(2)).sum::<f64>())
-                    .sum();
-                assert!(
-                    (rep.v2 - v2).abs() < 1e-12 * v2,
-                    "{rows} rows: {} {v2}",
-                    rep.v2
-                );
-                for a in 0..3 {
-                    let sx: f64 = xo[a][..n].iter().sum();
-                    let scale: f64 = xo[a][..n].iter().map(|x| x.abs()).sum();
-                    assert!(
-                        (rep.sx[a] - sx).abs() < 1e-12 * scale,
-                        "{rows} rows, axis {a}"
-                    );
-                }
-                let sums = [rep.v2, rep.sx[0], rep.sx[1], rep.sx[2]];
-                let bits: Vec<u64> = xo
-                    .iter()
-                    .chain(&vo)
-                    .flat_map(|a| a.iter().map(|x| x.to_bits()))
-                    .chain(rep.ball_force.iter().chain(&sums).map(|x| x.to_bits()))
-                    .chain(
-                        rep.over_limit
-                            .iter()
-                            .flat_map(|&(f, p)| [f as u64, p as u64]),
-                    )
-                    .collect();
-                results.push(bits);
-            }
-            for r in &results[1..] {
-                assert!(*r == results[0], "the band height changed the result");
-            }
-        }
-    }
-
-    #[test]
-    fn non_finite_input_is_reported() {
-        let (net, x, v, w, contact, ball) = setup(DampingMode::Relative, true);
-        // A NaN position, an infinite velocity; the default scratch (the flat sweep for this
-        // net where the build has it) and the banded one.
-        for (axis, p, bad) in [(1, 100, f64::NAN), (0, 500, f64::INFINITY)] {
-            for banded in [false, true] {
-                let (mut xo, mut vo) = (x.clone(), v.clone());
-                if axis == 1 {
-                    xo[axis][p] = bad;
-                } else {
-                    vo[axis][p] = bad;
-                }
-                let mut sc = if banded {
-                    FusedScratch::with_band_rows(5)
-                } else {
-                    FusedScratch::default()
-                };
-                let rep = net.fused_symplectic_step(
-                    &mut xo,
-                    &mut vo,
-                    &w,
-                    &list(&contact, [0.0; 3]),
-                    ball,
-                    1e-3,
-                    &mut sc,
-                );
-                assert!(!rep.finite, "{bad} at {p}, banded {banded}");
-            }
-        }
-        // And a finite state is finite.
-        let (mut xo, mut vo) = (x.clone(), v.clone());
-        let rep = net.fused_symplectic_step(
-            &mut xo,
-            &mut vo,
-            &w,
-            &list(&contact, [0.0; 3]),
-            ball,
-            1e-3,
-            &mut FusedScratch::default(),
-        );
-        assert!(rep.finite);
-    }
-}
+#[path = "fused_tests.rs"]
+mod tests;

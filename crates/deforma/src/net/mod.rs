@@ -12,6 +12,7 @@ mod flat;
 mod fused;
 mod kernel;
 pub mod spring;
+mod update;
 pub use config::{check_break_force, DampingMode, Layout, NetConfig, Pinned, KEYS};
 pub use fused::{FusedReport, FusedScratch};
 

@@ -1,0 +1,322 @@
+//! Tests of the fused sweeps (`fused.rs`, `flat.rs`): against the gather kernel, across band
+//! cuts and between the two sweeps, bit for bit.
+
+use super::*;
+use crate::contact::{Contact, ContactConfig};
+use crate::net::{Layout, NetConfig, Pinned};
+
+fn list(contact: &Contact, g: [f64; 3]) -> crate::forces::ForceList {
+    crate::forces::ForceList {
+        gravity: crate::forces::Gravity { acceleration: g },
+        contact: contact.clone(),
+        extra: Vec::new(),
+    }
+}
+
+/// A small deterministic generator for test states.
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+}
+
+type Setup = (Net, Vec3s, Vec3s, Vec<f64>, Contact, [f64; 3]);
+
+fn setup(mode: DampingMode, cut: bool) -> Setup {
+    setup_net([37, 29], Layout::StructuralShearBend, mode, cut)
+}
+
+fn setup_net(nodes: [u32; 2], layout: Layout, mode: DampingMode, cut: bool) -> Setup {
+    let cfg = NetConfig {
+        nodes,
+        spacing: [2.0, 1.5],
+        layout,
+        pinned: Pinned::Corners,
+        damping_mode: mode,
+        break_force: 30.0,
+        ..NetConfig::default()
+    };
+    let mut net = Net::new(&cfg);
+    let mut rng = Lcg(7);
+    let mut x = net.rest_positions();
+    let mut v = crate::integrate::zeros3(net.len());
+    for a in 0..3 {
+        for p in 0..net.len() {
+            x[a][p] += 0.3 * rng.next();
+            v[a][p] = rng.next();
+        }
+    }
+    // Break a scattered set of springs so the masked paths run (without: every row takes
+    // the fast path, AVX-512 where the build has it).
+    if cut {
+        for f in 0..net.families.len() {
+            for p in (f * 7..net.len()).step_by(53) {
+                net.families[f].cut(p % net.nx, p / net.nx);
+            }
+        }
+    }
+    let inv_mass: Vec<f64> = net
+        .pinned
+        .iter()
+        .map(|&p| if p { 0.0 } else { 10.0 })
+        .collect();
+    let contact = Contact::new(&ContactConfig {
+        activation_distance: 6.0,
+        rest_length: 6.0,
+        ..ContactConfig::default()
+    });
+    (net, x, v, inv_mass, contact, [1.0, 0.5, 3.0])
+}
+
+#[test]
+fn fused_step_matches_the_reference_and_is_independent_of_bands() {
+    for (mode, cut) in [
+        (DampingMode::Relative, true),
+        (DampingMode::Axial, true),
+        (DampingMode::Relative, false),
+    ] {
+        let (net, x, v, w, contact, ball) = setup(mode, cut);
+        let n = net.len();
+        let (dt, g) = (1e-3, [0.0, -9.81, 0.0]);
+        // Reference: the gather kernel plus the contact pass, then symplectic Euler.
+        let mut xb = crate::integrate::zeros3(n + 1);
+        for a in 0..3 {
+            xb[a][..n].copy_from_slice(&x[a]);
+            xb[a][n] = ball[a];
+        }
+        let mut f = crate::integrate::zeros3(n + 1);
+        net.add_spring_forces(&x, &v, &mut f);
+        let contacts = contact.add_forces(&xb, n, &mut f);
+        assert!(contacts > 0, "the test should exercise contacts");
+        let mut results = Vec::new();
+        // 0: the default scratch, which takes the flat sweep for this small net (builds
+        // without AVX-512: `flat.rs`) and must give the banded sweep's bits.
+        for rows in [29, 0, 1, 2, 5, 8] {
+            let (mut xo, mut vo) = (x.clone(), v.clone());
+            let mut sc = if rows == 0 {
+                FusedScratch::default()
+            } else {
+                FusedScratch::with_band_rows(rows)
+            };
+            let rep = net.fused_symplectic_step(
+                &mut xo,
+                &mut vo,
+                &w,
+                &list(&contact, g),
+                ball,
+                dt,
+                &mut sc,
+            );
+            assert_eq!(rep.contacts, contacts);
+            assert!(rep.finite);
+            for a in 0..3 {
+                assert!((rep.ball_force[a] - f[a][n]).abs() < 1e-9 * (1.0 + f[a][n].abs()));
+                for p in 0..n {
+                    let acc = if w[p] > 0.0 {
+                        f[a][p] * w[p] + g[a]
+                    } else {
+                        0.0
+                    };
+                    let vn = v[a][p] + dt * acc;
+                    assert!(
+                        (vo[a][p] - vn).abs() < 1e-12 * (1.0 + vn.abs()),
+                        "{mode:?} axis {a} particle {p}"
+                    );
+                    assert!((xo[a][p] - (x[a][p] + dt * vn)).abs() < 1e-12 * (1.0 + x[a][p].abs()));
+                }
+            }
+            let mut over = rep.over_limit.clone();
+            over.sort();
+            let mut expect = net.over_limit(&x);
+            expect.sort();
+            assert!(!expect.is_empty());
+            assert_eq!(over, expect, "{rows} rows per band");
+            // The watch's sums: Σ|v|² and Σx of the new state.
+            let v2: f64 = (0..n)
+                .map(|p| (0..3).map(|a| vo[a][p].powi(2)).sum::<f64>())
+                .sum();
+            assert!(
+                (rep.v2 - v2).abs() < 1e-12 * v2,
+                "{rows} rows: {} {v2}",
+                rep.v2
+            );
+            for a in 0..3 {
+                let sx: f64 = xo[a][..n].iter().sum();
+                let scale: f64 = xo[a][..n].iter().map(|x| x.abs()).sum();
+                assert!(
+                    (rep.sx[a] - sx).abs() < 1e-12 * scale,
+                    "{rows} rows, axis {a}"
+                );
+            }
+            let sums = [rep.v2, rep.sx[0], rep.sx[1], rep.sx[2]];
+            let bits: Vec<u64> = xo
+                .iter()
+                .chain(&vo)
+                .flat_map(|a| a.iter().map(|x| x.to_bits()))
+                .chain(rep.ball_force.iter().chain(&sums).map(|x| x.to_bits()))
+                .chain(
+                    rep.over_limit
+                        .iter()
+                        .flat_map(|&(f, p)| [f as u64, p as u64]),
+                )
+                .collect();
+            results.push(bits);
+        }
+        for r in &results[1..] {
+            assert!(*r == results[0], "the band height changed the result");
+        }
+    }
+}
+
+#[test]
+fn non_finite_input_is_reported() {
+    let (net, x, v, w, contact, ball) = setup(DampingMode::Relative, true);
+    // A NaN position, an infinite velocity; the default scratch (the flat sweep for this
+    // net where the build has it) and the banded one.
+    for (axis, p, bad) in [(1, 100, f64::NAN), (0, 500, f64::INFINITY)] {
+        for banded in [false, true] {
+            let (mut xo, mut vo) = (x.clone(), v.clone());
+            if axis == 1 {
+                xo[axis][p] = bad;
+            } else {
+                vo[axis][p] = bad;
+            }
+            let mut sc = if banded {
+                FusedScratch::with_band_rows(5)
+            } else {
+                FusedScratch::default()
+            };
+            let rep = net.fused_symplectic_step(
+                &mut xo,
+                &mut vo,
+                &w,
+                &list(&contact, [0.0; 3]),
+                ball,
+                1e-3,
+                &mut sc,
+            );
+            assert!(!rep.finite, "{bad} at {p}, banded {banded}");
+        }
+    }
+    // And a finite state is finite.
+    let (mut xo, mut vo) = (x.clone(), v.clone());
+    let rep = net.fused_symplectic_step(
+        &mut xo,
+        &mut vo,
+        &w,
+        &list(&contact, [0.0; 3]),
+        ball,
+        1e-3,
+        &mut FusedScratch::default(),
+    );
+    assert!(rep.finite);
+}
+
+/// The bits of one fused step: new positions and velocities, the report's sums, its springs
+/// over the limit and its contact count.
+fn step_bits(s: &Setup, sc: &mut FusedScratch) -> Vec<u64> {
+    let (net, x, v, w, contact, ball) = s;
+    let (mut xo, mut vo) = (x.clone(), v.clone());
+    let rep = net.fused_symplectic_step(
+        &mut xo,
+        &mut vo,
+        w,
+        &list(contact, [0.0, -9.81, 0.0]),
+        *ball,
+        1e-3,
+        sc,
+    );
+    assert!(rep.finite);
+    xo.iter()
+        .chain(&vo)
+        .flat_map(|a| a.iter().map(|x| x.to_bits()))
+        .chain([rep.v2, rep.sx[0], rep.sx[1], rep.sx[2]].map(f64::to_bits))
+        .chain(rep.ball_force.map(f64::to_bits))
+        .chain(
+            rep.over_limit
+                .iter()
+                .flat_map(|&(f, p)| [f as u64, p as u64]),
+        )
+        .chain([rep.contacts as u64])
+        .collect()
+}
+
+/// One default scratch carried from net to net (another shape, another layout, nets too
+/// narrow for the flat sweep, a family broken in every row) gives each net the banded
+/// sweep's bits.
+#[test]
+fn one_scratch_serves_nets_of_any_shape_and_size() {
+    let ssb = Layout::StructuralShearBend;
+    let mut nets = vec![
+        setup_net([37, 29], ssb, DampingMode::Relative, true),
+        setup_net([37, 29], Layout::Structural, DampingMode::Relative, true),
+        // As many families as the last, and as many nodes, other offsets.
+        setup_net([37, 29], Layout::Shear, DampingMode::Relative, true),
+        setup_net([20, 29], ssb, DampingMode::Axial, true),
+        setup_net([37, 20], ssb, DampingMode::Relative, false),
+        setup_net([3, 4], ssb, DampingMode::Relative, false),
+        setup_net([2, 6], ssb, DampingMode::Relative, false),
+        setup_net([2, 2], ssb, DampingMode::Relative, false),
+        setup_net([2, 3], Layout::Shear, DampingMode::Axial, false),
+        setup_net([80, 60], Layout::Shear, DampingMode::Relative, true),
+    ];
+    // A family with a broken spring in every row (its rows all take the masked loop).
+    let mut every_row = setup_net([20, 20], ssb, DampingMode::Relative, false);
+    for j in 0..20 {
+        every_row.0.families[0].cut(j % 19, j);
+    }
+    assert!(every_row.0.families[0].row_broken.iter().all(|&b| b > 0));
+    nets.push(every_row);
+    let mut shared = FusedScratch::default();
+    for s in &nets {
+        let banded = step_bits(s, &mut FusedScratch::with_band_rows(s.0.ny));
+        assert!(
+            step_bits(s, &mut shared) == banded,
+            "{} x {} {:?}",
+            s.0.nx,
+            s.0.ny,
+            s.0.layout
+        );
+    }
+}
+
+/// The report's net takes the flat sweep and a net over its limit the banded one; the flat
+/// sweep's buffers are made once and kept (a step allocates nothing).
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+#[test]
+fn small_nets_take_the_flat_sweep_and_keep_its_buffers() {
+    let ssb = Layout::StructuralShearBend;
+    let report = setup_net([20, 20], Layout::Structural, DampingMode::Relative, false);
+    let mut sc = FusedScratch::default();
+    step_bits(&report, &mut sc);
+    assert!(
+        !sc.flat.force.is_empty(),
+        "20 x 20 should take the flat sweep"
+    );
+    let kept = |sc: &FusedScratch| {
+        [
+            sc.flat.force[0][0].as_ptr(),
+            sc.flat.valid[0].as_ptr(),
+            sc.flat.acc[0].as_ptr(),
+        ]
+    };
+    let before = kept(&sc);
+    step_bits(&report, &mut sc);
+    assert_eq!(kept(&sc), before, "the flat sweep's buffers were made anew");
+    // 4096 particles are the limit; one row more is over it.
+    let at = setup_net([64, 64], ssb, DampingMode::Relative, false);
+    let mut sc = FusedScratch::default();
+    step_bits(&at, &mut sc);
+    assert!(!sc.flat.force.is_empty(), "64 x 64 is within the limit");
+    for nodes in [[64, 65], [80, 60], [2, 2100]] {
+        let over = setup_net(nodes, ssb, DampingMode::Relative, false);
+        let mut sc = FusedScratch::default();
+        step_bits(&over, &mut sc);
+        assert!(sc.flat.force.is_empty(), "{nodes:?} is over the limit");
+    }
+}

@@ -1,0 +1,93 @@
+//! What both fused sweeps (`fused.rs` in bands of rows, `flat.rs` for a small net) do after
+//! the forces: the symplectic-Euler update of particles in place, and a row's sums for the
+//! divergence watch, in a fixed order (the same bits whatever the band cut or the sweep).
+
+/// Gravity and the symplectic-Euler update of one row in place (see [`update`]), and the row's
+/// sums ([`row_sums`]) while it is in cache.
+#[inline(always)]
+pub(super) fn update_row(
+    f: [&[f64]; 3],
+    h: [&mut [f64]; 3],
+    x: [&mut [f64]; 3],
+    v: [&mut [f64]; 3],
+    w: &[f64],
+    gravity: [f64; 3],
+    dt: f64,
+) -> [f64; 4] {
+    let [x0, x1, x2] = x;
+    let [v0, v1, v2] = v;
+    update(
+        f,
+        h,
+        [&mut *x0, &mut *x1, &mut *x2],
+        [&mut *v0, &mut *v1, &mut *v2],
+        w,
+        gravity,
+        dt,
+    );
+    row_sums([x0, x1, x2], [v0, v1, v2])
+}
+
+/// Gravity and the symplectic-Euler update of particles in place: v ← v + dt ((f + h) w + g)
+/// (g only where w > 0), x ← x + dt v; `h` (the far ends' forces of in-row springs) is zeroed
+/// for the next step. Each particle on its own: any span of particles gives the same bits.
+#[inline(always)]
+pub(super) fn update(
+    f: [&[f64]; 3],
+    h: [&mut [f64]; 3],
+    x: [&mut [f64]; 3],
+    v: [&mut [f64]; 3],
+    w: &[f64],
+    gravity: [f64; 3],
+    dt: f64,
+) {
+    let n = w.len();
+    for (a, ((h, xs), vs)) in h.into_iter().zip(x).zip(v).enumerate() {
+        let g = gravity[a];
+        let f = &f[a][..n];
+        let (h, xs, vs) = (&mut h[..n], &mut xs[..n], &mut vs[..n]);
+        // Two simple passes (in L1 by now), each of which vectorises.
+        for (((v, &f), h), &w) in vs.iter_mut().zip(f).zip(h.iter_mut()).zip(w) {
+            let gs = if w > 0.0 { g } else { 0.0 };
+            *v += dt * ((f + *h) * w + gs);
+            *h = 0.0;
+        }
+        for (x, &v) in xs.iter_mut().zip(vs.iter()) {
+            *x += dt * v;
+        }
+    }
+}
+
+/// A row's Σ|v|² and Σx per axis: eight lanes from the row's start in a fixed order, so they
+/// vectorise and give the same bits whatever the thread count. They also stand for the finite
+/// check: a NaN or an infinity in the row makes them non-finite (v² ≥ 0 never cancels; so do
+/// |v| > 1e154 and an overflowing Σx, which only an exploded state reaches).
+#[inline(always)]
+pub(super) fn row_sums(x: [&[f64]; 3], v: [&[f64]; 3]) -> [f64; 4] {
+    let nx = x[0].len();
+    let mut v2 = [0.0f64; 8];
+    let mut sx = [[0.0f64; 8]; 3];
+    for (a, (xs, vs)) in x.into_iter().zip(v).enumerate() {
+        let (xs, vs) = (&xs[..nx], &vs[..nx]);
+        let lanes = &mut sx[a];
+        let full = nx - nx % 8;
+        for (xs, vs) in xs[..full].chunks_exact(8).zip(vs[..full].chunks_exact(8)) {
+            for l in 0..8 {
+                v2[l] += vs[l] * vs[l];
+                lanes[l] += xs[l];
+            }
+        }
+        for i in full..nx {
+            v2[i - full] += vs[i] * vs[i];
+            lanes[i - full] += xs[i];
+        }
+    }
+    let sx = sx.map(|l| lane_sum(&l));
+    [lane_sum(&v2), sx[0], sx[1], sx[2]]
+}
+
+/// Sum of eight lanes in a fixed tree order.
+#[inline(always)]
+fn lane_sum(l: &[f64; 8]) -> f64 {
+    ((l[0] + l[1]) + (l[2] + l[3])) + ((l[4] + l[5]) + (l[6] + l[7]))
+}
