@@ -169,10 +169,10 @@ impl Net {
                 }
             }
         }
-        // Stage 2: each particle's spring forces, in the banded sweep's order: the far ends
-        // two rows up, then one row up, then the sources. The first of them writes the sums
-        // (as 0 − f: the bits of a sum started at 0). `h` is all zeros here (the
-        // update zeroes it).
+        // Stage 2: each particle's spring forces, in the banded sweep's order: the springs
+        // from two rows below (the particle their far end), then from one row below, then the
+        // springs it is the source of. The first of them writes the sums (as 0 − f: the bits of
+        // a sum started at 0). `h` is all zeros here (the update zeroes it).
         let mut ops = std::mem::take(&mut flat.ops);
         ops.clear();
         for dj in [2, 1] {
