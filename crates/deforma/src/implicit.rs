@@ -584,7 +584,8 @@ fn dot(u: &Vec3s, w: &Vec3s, partials: &mut [f64]) -> f64 {
 /// One pass of a CG iteration after the product: `v += α p`, `r −= α q`, `z = D⁻¹ r` (with
 /// `[v, r, z]` and `[p, q, D⁻¹]`), returning `(r·r, r·z)` of the new r. The same arithmetic and
 /// the same chunked sums as the separate passes (`axpy`, `dot`, `precondition`), so the same
-/// bits, in one read of each vector and one parallel dispatch instead of six.
+/// bits, with each chunk of the vectors in cache for all of it and one parallel dispatch
+/// instead of eleven. z and r·z are made on the last iteration too (nothing reads them).
 fn cg_update(
     out: [&mut Vec3s; 3],
     inp: [&Vec3s; 3],

@@ -28,9 +28,11 @@ use super::{DampingMode, Net};
 use crate::term::{ForceTerm, Row};
 use crate::Vec3s;
 
-/// The most particles the flat sweep takes: its buffers (three per family and axis, about
-/// 200 bytes a particle with six families) stay in a core's L2 cache. Measured (`deforma
-/// bench`, this module's A/B): at 64 × 64 it is still ahead of the banded sweep.
+/// The most particles the flat sweep takes. Its buffers (per family three force arrays and
+/// the validity mask, and one mask, the sums and `h`: about 250 bytes a particle with six
+/// families, 1 MB at the limit) are meant to stay in the caches; measured (`deforma bench`,
+/// same-minute A/B on a 2-core EPYC with 512 KB of L2 a core), 40 × 40 is 1.5× faster than
+/// the banded sweep and 64 × 64 about even.
 pub(super) const FLAT_LIMIT: usize = 4096;
 
 /// Whether a net of nx × ny particles takes the flat sweep: at most [`FLAT_LIMIT`] particles.
@@ -157,6 +159,20 @@ impl Net {
             } else {
                 spring_row::<true, false, _>(&args, sink)
             };
+            // The wrap-around pairs, which the banded sweep never computes, to +0 (masking
+            // them left ±0 for a finite state, but 0 × ∞ = NaN where the state is not).
+            let cols = if up.di > 0 {
+                nx - (up.di as usize).min(nx)..nx
+            } else {
+                0..(up.di.unsigned_abs()).min(nx)
+            };
+            for r in 0..ny {
+                for t in cols.clone().map(|c| r * nx + c).filter(|&t| t < len) {
+                    for f in flat.force[u].iter_mut() {
+                        f[t] = 0.0;
+                    }
+                }
+            }
         }
         // Stage 4's list, while the old positions are still there: the banded sweep's order.
         let mut over_limit = Vec::new();
@@ -171,8 +187,8 @@ impl Net {
         }
         // Stage 2: each particle's spring forces, in the banded sweep's order: the springs
         // from two rows below (the particle their far end), then from one row below, then the
-        // springs it is the source of. The first of them writes the sums (as 0 − f: the bits of
-        // a sum started at 0). `h` is all zeros here (the update zeroes it).
+        // springs it is the source of. The first of them writes the sums (as 0 − f or 0 + f:
+        // the bits of a sum started at 0). `h` is all zeros here (the update zeroes it).
         let mut ops = std::mem::take(&mut flat.ops);
         ops.clear();
         for dj in [2, 1] {
@@ -182,12 +198,6 @@ impl Net {
                     .map(|u| (u, true)),
             );
         }
-        // Every layout has a family pointing up a row (structural, shear and bend each do), so
-        // the first sum is of far ends.
-        assert!(
-            ops.first().is_some_and(|o| o.1),
-            "a net without upward springs"
-        );
         ops.extend((0..ups.len()).map(|u| (u, false)));
         for (k, &(u, far)) in ops.iter().enumerate() {
             let o = offset(&ups[u], nx);
@@ -201,7 +211,9 @@ impl Net {
                     (dst, high)
                 };
                 match (k == 0, far) {
-                    (true, _) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s = 0.0 - f),
+                    (true, true) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s = 0.0 - f),
+                    // Only a net whose families all lie in rows (none pointing up) starts here.
+                    (true, false) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s = 0.0 + f),
                     (false, true) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s -= f),
                     (false, false) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s += f),
                 }

@@ -231,7 +231,6 @@ fn step_bits(s: &Setup, sc: &mut FusedScratch) -> Vec<u64> {
         1e-3,
         sc,
     );
-    assert!(rep.finite);
     xo.iter()
         .chain(&vo)
         .flat_map(|a| a.iter().map(|x| x.to_bits()))
@@ -242,7 +241,7 @@ fn step_bits(s: &Setup, sc: &mut FusedScratch) -> Vec<u64> {
                 .iter()
                 .flat_map(|&(f, p)| [f as u64, p as u64]),
         )
-        .chain([rep.contacts as u64])
+        .chain([rep.contacts as u64, rep.finite as u64])
         .collect()
 }
 
@@ -272,6 +271,17 @@ fn one_scratch_serves_nets_of_any_shape_and_size() {
     }
     assert!(every_row.0.families[0].row_broken.iter().all(|&b| b > 0));
     nets.push(every_row);
+    // Families only along rows (the net's family list is public): no spring points up.
+    let mut rows_only = setup_net([20, 20], ssb, DampingMode::Relative, false);
+    rows_only.0.families.retain(|f| f.dj == 0);
+    nets.push(rows_only);
+    // A state that is not finite at the ends of rows, where the flat loop's wrap-around pairs
+    // are: the same NaNs and infinities as the banded sweep, no more.
+    let mut bad = setup_net([20, 20], ssb, DampingMode::Relative, false);
+    bad.1[0][3 * 20] = f64::NAN;
+    bad.2[1][7 * 20 + 19] = f64::INFINITY;
+    bad.1[2][12 * 20 + 1] = f64::NEG_INFINITY;
+    nets.push(bad);
     let mut shared = FusedScratch::default();
     for s in &nets {
         let banded = step_bits(s, &mut FusedScratch::with_band_rows(s.0.ny));
