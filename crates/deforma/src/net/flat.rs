@@ -9,7 +9,9 @@
 //!    buffer of the family's own. The loop is the banded sweep's masked row loop over one row
 //!    n − o long: the mask is 1 for a whole spring and 0 for a broken one or where t's column
 //!    has no far end (i + di off the grid: the flat loop's wrap-around), whose force comes out
-//!    ±0. The mask multiplies exactly, so a whole spring's force is the banded sweep's bits.
+//!    ±0 and is then set to +0 (so a NaN or an infinity in the state reaches no particle the
+//!    banded sweep keeps finite). The mask multiplies exactly, so a whole spring's force is the
+//!    banded sweep's bits.
 //! 2. Each particle's force is summed in the banded sweep's order: the springs of the family
 //!    rows two below pulling on it (far ends, in family order), then one below, then the
 //!    springs it is the source of (in family order); the in-row springs' far ends apart, added

@@ -318,6 +318,16 @@ fn small_nets_take_the_flat_sweep_and_keep_its_buffers() {
     let before = kept(&sc);
     step_bits(&report, &mut sc);
     assert_eq!(kept(&sc), before, "the flat sweep's buffers were made anew");
+    // Another net of the same size and as many families, other offsets: the buffers are made
+    // for it (its validity masks, not the last net's).
+    let structural = setup_net([37, 29], Layout::Structural, DampingMode::Relative, false);
+    let shear = setup_net([37, 29], Layout::Shear, DampingMode::Relative, false);
+    let mut sc = FusedScratch::default();
+    step_bits(&structural, &mut sc);
+    step_bits(&shear, &mut sc);
+    let mut fresh = FusedScratch::default();
+    step_bits(&shear, &mut fresh);
+    assert!(sc.flat.valid == fresh.flat.valid, "stale masks");
     // 4096 particles are the limit; one row more is over it.
     let at = setup_net([64, 64], ssb, DampingMode::Relative, false);
     let mut sc = FusedScratch::default();
