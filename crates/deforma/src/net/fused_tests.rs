@@ -315,6 +315,22 @@ fn small_nets_take_the_flat_sweep_and_keep_its_buffers() {
             sc.flat.acc[0].as_ptr(),
         ]
     };
+    // Its masks: 1 exactly where the family's spring from particle t has its far end on the
+    // grid (the flat loop's other pairs are the wrap-around ones).
+    let masks_are_right = |sc: &FusedScratch, nx: usize| {
+        for (u, up) in sc.ups.iter().enumerate() {
+            for (t, &m) in sc.flat.valid[u].iter().enumerate() {
+                let far = (t % nx) as isize + up.di;
+                let want = if (0..nx as isize).contains(&far) {
+                    1.0
+                } else {
+                    0.0
+                };
+                assert_eq!(m, want, "family {u} spring {t}");
+            }
+        }
+    };
+    masks_are_right(&sc, 20);
     let before = kept(&sc);
     step_bits(&report, &mut sc);
     assert_eq!(kept(&sc), before, "the flat sweep's buffers were made anew");
@@ -333,6 +349,7 @@ fn small_nets_take_the_flat_sweep_and_keep_its_buffers() {
     let mut sc = FusedScratch::default();
     step_bits(&at, &mut sc);
     assert!(!sc.flat.force.is_empty(), "64 x 64 is within the limit");
+    masks_are_right(&sc, 64);
     for nodes in [[64, 65], [80, 60], [2, 2100]] {
         let over = setup_net(nodes, ssb, DampingMode::Relative, false);
         let mut sc = FusedScratch::default();
