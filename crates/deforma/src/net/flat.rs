@@ -55,6 +55,8 @@ pub(crate) struct FlatScratch {
     pub(super) force: Vec<[Vec<f64>; 3]>,
     /// Per family: 1 where spring t has a far end on the grid, 0 where not.
     pub(super) valid: Vec<Vec<f64>>,
+    /// Per family: the columns whose spring has no far end on the grid (i + di off it).
+    wrap: Vec<Vec<usize>>,
     /// A family's mask with its broken springs cleared (families with broken springs).
     mask: Vec<f64>,
     /// The particles' summed spring forces, and the in-row springs' far ends (`h`).
@@ -97,6 +99,14 @@ impl FlatScratch {
                             0.0
                         }
                     })
+                    .collect()
+            })
+            .collect();
+        self.wrap = ups
+            .iter()
+            .map(|up| {
+                (0..nx)
+                    .filter(|&c| !(0..nx as isize).contains(&(c as isize + up.di)))
                     .collect()
             })
             .collect();
@@ -163,15 +173,14 @@ impl Net {
             };
             // The wrap-around pairs, which the banded sweep never computes, to +0 (masking
             // them left ±0 for a finite state, but 0 × ∞ = NaN where the state is not).
-            let cols = if up.di > 0 {
-                nx - (up.di as usize).min(nx)..nx
-            } else {
-                0..(up.di.unsigned_abs()).min(nx)
-            };
             for r in 0..ny {
-                for t in cols.clone().map(|c| r * nx + c).filter(|&t| t < len) {
+                for t in flat.wrap[u]
+                    .iter()
+                    .map(|&c| r * nx + c)
+                    .filter(|&t| t < len)
+                {
                     for f in flat.force[u].iter_mut() {
-                        f[t] = 0.0;
+                        f[..len][t] = 0.0;
                     }
                 }
             }
