@@ -23,9 +23,9 @@
 //! 4. The tension check, where a family's loop found a spring possibly over the limit: each
 //!    spring exactly, in the banded sweep's order (row, family, column).
 
-use super::fused::{FusedReport, FusedScratch, Up};
 use super::kernel::{spring_row, Put, SpringRow};
-use super::update::{row_sums, update};
+use super::sweep::{FusedReport, Up};
+use super::update::{row_sums as sums_of, update};
 use super::{DampingMode, Net};
 use crate::term::{ForceTerm, Row};
 use crate::Vec3s;
@@ -132,13 +132,13 @@ impl Net {
         terms: &T,
         ball: [f64; 3],
         dt: f64,
-        scratch: &mut FusedScratch,
+        ups: &[Up],
+        flat: &mut FlatScratch,
+        row_sums: &mut [[f64; 7]],
     ) -> FusedReport {
         let (nx, ny) = (self.nx, self.ny);
         let n = nx * ny;
-        let ups = std::mem::take(&mut scratch.ups);
-        let flat = &mut scratch.flat;
-        flat.fit(nx, ny, &ups);
+        flat.fit(nx, ny, ups);
         let axial = self.damping_mode == DampingMode::Axial;
         // Stage 1: each family's springs, into its buffer.
         let mut over = std::mem::take(&mut flat.over);
@@ -249,7 +249,7 @@ impl Net {
         let [ax, ay, az] = flat.acc.split_mut();
         let [x0, x1, x2] = x.split_mut();
         let [v0, v1, v2] = v.split_mut();
-        for (r, sum) in scratch.row_sums.iter_mut().enumerate() {
+        for (r, sum) in row_sums.iter_mut().enumerate() {
             let s = r * nx..(r + 1) * nx;
             let mut ball_force = [0.0; 3];
             let row = Row {
@@ -276,17 +276,16 @@ impl Net {
             dt,
         );
         let mut finite = true;
-        for (r, sum) in scratch.row_sums.iter_mut().enumerate() {
+        for (r, sum) in row_sums.iter_mut().enumerate() {
             let s = r * nx..(r + 1) * nx;
-            let sums = row_sums(
+            let sums = sums_of(
                 [&x0[s.clone()], &x1[s.clone()], &x2[s.clone()]],
                 [&v0[s.clone()], &v1[s.clone()], &v2[s]],
             );
             finite &= sums.iter().all(|u| u.is_finite());
             sum[..4].copy_from_slice(&sums);
         }
-        scratch.ups = ups;
-        let mut rep = FusedReport::from_rows(&scratch.row_sums);
+        let mut rep = FusedReport::from_rows(row_sums);
         rep.contacts = contacts;
         rep.over_limit = over_limit;
         rep.finite = finite;

@@ -12,9 +12,11 @@ mod flat;
 mod fused;
 mod kernel;
 pub mod spring;
+mod sweep;
 mod update;
 pub use config::{check_break_force, DampingMode, Layout, NetConfig, Pinned, KEYS};
-pub use fused::{FusedReport, FusedScratch};
+pub use fused::FusedScratch;
+pub use sweep::FusedReport;
 
 use crate::Vec3s;
 
