@@ -604,7 +604,6 @@ fn cg_update(
     let part = |c: usize, axes: [Chunk; 3]| -> [f64; 2] {
         let base = c * CHUNK;
         let (mut rr, mut rz) = (0.0, 0.0);
-        let mut rz_axes = [0.0; 3];
         for (ax, ((v, r), z)) in axes.into_iter().enumerate() {
             let span = base..base + v.len();
             let (p, q, d) = (&p[ax][span.clone()], &q[ax][span.clone()], &d[ax][span]);
@@ -615,10 +614,7 @@ fn cg_update(
                 .zip(d)
                 .zip(r.iter())
                 .for_each(|((z, d), r)| *z = d * r);
-            rz_axes[ax] = r.iter().zip(z.iter()).map(|(x, y)| x * y).sum::<f64>();
-        }
-        for s in rz_axes {
-            rz += s;
+            rz += r.iter().zip(z.iter()).map(|(x, y)| x * y).sum::<f64>();
         }
         [rr, rz]
     };
