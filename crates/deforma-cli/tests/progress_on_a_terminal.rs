@@ -10,7 +10,7 @@
 mod common;
 
 use std::process::{Command, Stdio};
-use std::sync::Mutex;
+use std::sync::{Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
 use common::{command, temp_path};
@@ -35,6 +35,14 @@ fn have_script() -> bool {
         eprintln!("NOTICE: skipping the terminal tests: util-linux's `script` is missing");
     }
     ok
+}
+
+/// Holds the terminal tests to one at a time: each calibrates or times its run against the
+/// machine, and a test running beside another would see a different machine (one run's
+/// calibration under load, a later run alone, finished before its bar was due).
+fn one_at_a_time() -> MutexGuard<'static, ()> {
+    static SERIAL: Mutex<()> = Mutex::new(());
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
 }
 
 /// The `deforma` binary, quoted for a shell.
@@ -142,6 +150,7 @@ fn a_long_run_draws_its_bar_on_a_terminal_and_nothing_when_piped() {
     if !have_script() {
         return;
     }
+    let _one = one_at_a_time();
     let (steps, json, err, took) = long_run();
     assert_eq!(err, "", "stderr piped: no bar, nothing else ({took:?})");
 
@@ -212,6 +221,7 @@ fn quiet_a_dumb_terminal_and_a_run_under_a_second_draw_nothing() {
     if !have_script() {
         return;
     }
+    let _one = one_at_a_time();
     let (steps, json, _, _) = long_run();
     let file = temp_path("progress-quiet");
     let (code, tty) = on_terminal(&format!(
@@ -253,6 +263,7 @@ fn sigint_leaves_the_bar_as_it_stood_and_the_message_after_it() {
     if !have_script() {
         return;
     }
+    let _one = one_at_a_time();
     let (steps, _, _, took) = long_run();
     // Four times as long, stopped halfway through the first run's length.
     let wait = (took.as_secs_f64() * 0.75).max(1.6);
@@ -299,6 +310,7 @@ fn bench_counts_its_cells() {
     if !have_script() {
         return;
     }
+    let _one = one_at_a_time();
     let (code, tty) = on_terminal(&format!(
         "{} bench --particles 3480,7860,62500 --layouts structural,shear --samples 60 > /dev/null",
         bin()
@@ -326,6 +338,7 @@ fn the_bar_counts_the_frames_written() {
     if !have_script() {
         return;
     }
+    let _one = one_at_a_time();
     let (steps, _, _, _) = long_run();
     let dir = temp_path("progress-frames");
     let mut args = run_args(steps);
@@ -363,34 +376,46 @@ fn an_error_leaves_the_bar_stopped_and_the_error_after_it() {
     if !have_script() {
         return;
     }
-    let (steps, _, _, _) = long_run();
+    let _one = one_at_a_time();
+    let (mut steps, _, _, _) = long_run();
     // The ball (500 units/s) reaches the net about 80 % of the way through the run, where
-    // contact springs far too stiff for one sub-step make it diverge.
-    let distance = 0.4 * steps as f64;
-    let mut args = run_args(steps);
-    args.extend([
-        "--set".to_string(),
-        format!("ball.distance={distance}"),
-        "--set".into(),
-        "contact.stiffness=1e9".into(),
-        "--set".into(),
-        "sim.substeps=1".into(),
-    ]);
-    let (code, tty) = on_terminal(&format!("{} {} > /dev/null", bin(), shell(&args)));
-    assert_eq!(code, 1, "a failed run: {tty}");
-    let drawn = states(&tty);
-    let (k, msg) = drawn
-        .iter()
-        .enumerate()
-        .find(|(_, s)| s.contains("error: the simulation diverged"))
-        .unwrap_or_else(|| panic!("the error is shown: {drawn:#?}"));
-    assert!(k > 0, "a bar was drawn before it: {drawn:#?}");
-    let (left, _) = msg.split_once("error: ").unwrap();
-    assert!(
-        percent(left).is_some_and(|p| (50..100).contains(&p)),
-        "the bar stopped where the run did: {left:?}"
-    );
-    assert!(left.contains(" real time  stopped after "), "{left:?}");
+    // contact springs far too stiff for one sub-step make it diverge. The bar is due after a
+    // second: should the machine run faster now than when the run was sized, so that the run
+    // failed before its bar was due, it is tried again twice as long.
+    loop {
+        let distance = 0.4 * steps as f64;
+        let mut args = run_args(steps);
+        args.extend([
+            "--set".to_string(),
+            format!("ball.distance={distance}"),
+            "--set".into(),
+            "contact.stiffness=1e9".into(),
+            "--set".into(),
+            "sim.substeps=1".into(),
+        ]);
+        let t0 = Instant::now();
+        let (code, tty) = on_terminal(&format!("{} {} > /dev/null", bin(), shell(&args)));
+        let took = t0.elapsed();
+        assert_eq!(code, 1, "a failed run: {tty}");
+        let drawn = states(&tty);
+        let (k, msg) = drawn
+            .iter()
+            .enumerate()
+            .find(|(_, s)| s.contains("error: the simulation diverged"))
+            .unwrap_or_else(|| panic!("the error is shown: {drawn:#?}"));
+        if k == 0 && took < Duration::from_millis(1500) && steps < 256_000 {
+            steps *= 2;
+            continue;
+        }
+        assert!(k > 0, "a bar was drawn before it ({took:?}): {drawn:#?}");
+        let (left, _) = msg.split_once("error: ").unwrap();
+        assert!(
+            percent(left).is_some_and(|p| (50..100).contains(&p)),
+            "the bar stopped where the run did: {left:?}"
+        );
+        assert!(left.contains(" real time  stopped after "), "{left:?}");
+        return;
+    }
 }
 
 #[test]
@@ -398,6 +423,7 @@ fn a_study_counts_its_runs_and_quiet_hides_it() {
     if !have_script() {
         return;
     }
+    let _one = one_at_a_time();
     let study = "study ball-speed --set net.nodes=[150,150] --duration 2";
     let (code, tty) = on_terminal(&format!("{} {study} > /dev/null", bin()));
     assert_eq!(code, 0, "{tty}");
