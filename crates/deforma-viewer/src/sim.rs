@@ -189,7 +189,7 @@ fn apply_goal(g: &mut GoalSim, edit: &Scene) -> Result<(), SceneError> {
     let b = edit.ball_or_default();
     let contact = edit.contact_or_default();
     if edit.sim.integrator != g.integrator() {
-        g.set_integrator(edit.sim.integrator);
+        g.set_integrator(edit.sim.integrator)?;
     }
     if n.stiffness != g.net().stiffness {
         g.set_stiffness(n.stiffness)?;

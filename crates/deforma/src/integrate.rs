@@ -368,6 +368,30 @@ impl From<Substeps> for toml::Value {
     }
 }
 
+/// The float type a goal net's particles are stepped in (`sim.precision`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Precision {
+    /// Double precision: every result of the report and the tests. The default.
+    #[default]
+    F64,
+    /// Single precision for the fused symplectic sweep: the state rounded to f32 at every
+    /// sub-step, springs and update computed in f32 (twice the vector lanes); the force
+    /// list's terms, the ball, the tension check and every reading in f64. See the README's
+    /// "Precision" section for what it costs.
+    F32,
+}
+
+impl Precision {
+    /// The name used in scene files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Precision::F64 => "f64",
+            Precision::F32 => "f32",
+        }
+    }
+}
+
 /// `[sim]`: time stepping.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -385,6 +409,8 @@ pub struct SimConfig {
     pub cg_tolerance: f64,
     /// Iteration cap of the implicit integrator's conjugate gradients. Default 200.
     pub cg_max_iterations: u32,
+    /// The float type of the goal net's step: `"f64"` or `"f32"`. Default `"f64"`.
+    pub precision: Precision,
 }
 
 impl Default for SimConfig {
@@ -396,6 +422,7 @@ impl Default for SimConfig {
             substeps: Substeps::Fixed(1),
             cg_tolerance: 1e-6,
             cg_max_iterations: 200,
+            precision: Precision::F64,
         }
     }
 }
@@ -446,6 +473,17 @@ impl SimConfig {
                 "must be >= 1",
             ));
         }
+        if s.precision == Precision::F32 && s.integrator != Integrator::SymplecticEuler {
+            return Err(SceneError::invalid(
+                "sim.precision",
+                "\"f32\"",
+                &format!(
+                    "f32 is the fused symplectic-Euler sweep's: use sim.integrator = \
+                     \"symplectic-euler\" (now \"{}\") or sim.precision = \"f64\"",
+                    s.integrator.name()
+                ),
+            ));
+        }
         self.substeps.validate()
     }
 }
@@ -481,6 +519,10 @@ pub const KEYS: &[(&str, &str)] = &[
     ),
     ("sim.cg_tolerance", "implicit-euler CG relative residual"),
     ("sim.cg_max_iterations", "implicit-euler CG iteration cap"),
+    (
+        "sim.precision",
+        "f64 | f32: the goal net's state and fused sweep (f32: symplectic-euler, contact springs)",
+    ),
 ];
 
 #[cfg(test)]

@@ -59,9 +59,9 @@ pub use sim::{Frame, Simulation};
 /// The buffer is allocated once, by [`Vec3s::zeros`] or [`Vec3s::from_axes`], and never
 /// reallocated: its length is fixed for its life.
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct Vec3s {
+pub struct Vec3s<R = f64> {
     /// `3 * n` values, axis-major.
-    data: Vec<f64>,
+    data: Vec<R>,
     /// Entries per axis.
     n: usize,
 }
@@ -96,6 +96,18 @@ impl Vec3s {
         }
         Vec3s { data, n }
     }
+}
+
+impl<R: Copy + Default> Vec3s<R> {
+    /// `n` zero vectors of any element type (`Vec3s::<f32>::zeroed(n)`; [`Vec3s::zeros`] is
+    /// the f64 one).
+    #[must_use]
+    pub fn zeroed(n: usize) -> Vec3s<R> {
+        Vec3s {
+            data: vec![R::default(); 3 * n],
+            n,
+        }
+    }
 
     /// Entries per axis (the number of vectors).
     #[must_use]
@@ -111,69 +123,69 @@ impl Vec3s {
 
     /// The three axes' slices, borrowed together.
     #[must_use]
-    pub fn split(&self) -> [&[f64]; 3] {
+    pub fn split(&self) -> [&[R]; 3] {
         let (x, rest) = self.data.split_at(self.n);
         let (y, z) = rest.split_at(self.n);
         [x, y, z]
     }
 
     /// The three axes' slices, mutably and together (`let [x, y, z] = v.split_mut();`).
-    pub fn split_mut(&mut self) -> [&mut [f64]; 3] {
+    pub fn split_mut(&mut self) -> [&mut [R]; 3] {
         let (x, rest) = self.data.split_at_mut(self.n);
         let (y, z) = rest.split_at_mut(self.n);
         [x, y, z]
     }
 
     /// The three axes in order, as slices.
-    pub fn iter(&self) -> std::array::IntoIter<&[f64], 3> {
+    pub fn iter(&self) -> std::array::IntoIter<&[R], 3> {
         self.split().into_iter()
     }
 
     /// The three axes in order, as mutable slices.
-    pub fn iter_mut(&mut self) -> std::array::IntoIter<&mut [f64], 3> {
+    pub fn iter_mut(&mut self) -> std::array::IntoIter<&mut [R], 3> {
         self.split_mut().into_iter()
     }
 
     /// The whole buffer, axis-major (`3 * len()` values).
     #[must_use]
-    pub fn as_slice(&self) -> &[f64] {
+    pub fn as_slice(&self) -> &[R] {
         &self.data
     }
 
     /// The whole buffer, axis-major, mutably.
-    pub fn as_mut_slice(&mut self) -> &mut [f64] {
+    pub fn as_mut_slice(&mut self) -> &mut [R] {
         &mut self.data
     }
 
     /// Vector `i`, `[x, y, z]`.
     #[must_use]
-    pub fn get(&self, i: usize) -> [f64; 3] {
+    pub fn get(&self, i: usize) -> [R; 3] {
         [self[0][i], self[1][i], self[2][i]]
     }
 }
 
-impl std::ops::Index<usize> for Vec3s {
-    type Output = [f64];
+impl<R> std::ops::Index<usize> for Vec3s<R> {
+    type Output = [R];
 
     /// Axis `axis` (0, 1 or 2) as a slice of [`Vec3s::len`] entries.
     #[inline]
-    fn index(&self, axis: usize) -> &[f64] {
+    fn index(&self, axis: usize) -> &[R] {
         assert!(axis < 3, "Vec3s axis {axis} (allowed: 0, 1, 2)");
         &self.data[axis * self.n..(axis + 1) * self.n]
     }
 }
 
-impl std::ops::IndexMut<usize> for Vec3s {
+impl<R> std::ops::IndexMut<usize> for Vec3s<R> {
     #[inline]
-    fn index_mut(&mut self, axis: usize) -> &mut [f64] {
+    fn index_mut(&mut self, axis: usize) -> &mut [R] {
         assert!(axis < 3, "Vec3s axis {axis} (allowed: 0, 1, 2)");
         &mut self.data[axis * self.n..(axis + 1) * self.n]
     }
 }
 
-impl<'a> IntoIterator for &'a Vec3s {
-    type Item = &'a [f64];
-    type IntoIter = std::array::IntoIter<&'a [f64], 3>;
+impl<'a, R: Copy + Default> IntoIterator for &'a Vec3s<R> {
+    type Item = &'a [R];
+    type IntoIter = std::array::IntoIter<&'a [R], 3>;
 
     /// The three axes in order (`for axis in &v`).
     fn into_iter(self) -> Self::IntoIter {
@@ -181,9 +193,9 @@ impl<'a> IntoIterator for &'a Vec3s {
     }
 }
 
-impl<'a> IntoIterator for &'a mut Vec3s {
-    type Item = &'a mut [f64];
-    type IntoIter = std::array::IntoIter<&'a mut [f64], 3>;
+impl<'a, R: Copy + Default> IntoIterator for &'a mut Vec3s<R> {
+    type Item = &'a mut [R];
+    type IntoIter = std::array::IntoIter<&'a mut [R], 3>;
 
     /// The three axes in order, mutably.
     fn into_iter(self) -> Self::IntoIter {

@@ -78,3 +78,31 @@ fn a_wide_short_net_splits_and_agrees_across_threads() {
     ];
     assert_same_with_1_and_4_threads(&o, 20);
 }
+
+#[test]
+fn f32_is_bit_identical_across_threads_and_runs() {
+    // sim.precision = "f32": the same sweep in f32, banded and parallel above the threshold,
+    // with tearing (a low break force) and axial damping on the small net's flat sweep.
+    let big = [
+        "sim.precision=f32",
+        "net.nodes=[120,120]",
+        "net.spacing=[6,3]",
+        "net.layout=structural-shear-bend",
+        "net.break_force=400",
+        "ball.radius=30",
+        "ball.velocity=[0,0,-900]",
+        "ball.distance=60",
+        "contact.activation_distance=31",
+        "contact.rest_length=31",
+    ];
+    assert_same_with_1_and_4_threads(&big, 150);
+    let small = [
+        "sim.precision=f32",
+        "net.layout=structural-shear-bend",
+        "net.damping_mode=axial",
+    ];
+    assert_eq!(run(&small, 700), run(&small, 700));
+    assert_same_with_1_and_4_threads(&small, 400);
+    // And f32 is not f64: the sweep really ran in the other precision.
+    assert_ne!(run(&small[1..], 400), run(&small, 400));
+}

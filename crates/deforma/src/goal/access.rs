@@ -8,7 +8,7 @@ use crate::body::Ball;
 use crate::contact::{Contact, ContactConfig};
 use crate::error::SceneError;
 use crate::forces::{Extra, ForceList};
-use crate::integrate::{Integrator, State, Substeps};
+use crate::integrate::{Integrator, Precision, State, Substeps};
 use crate::net::{DampingMode, Net};
 use crate::Vec3s;
 
@@ -320,6 +320,14 @@ impl GoalSim {
     /// Sets the contact springs' parameters (a `[contact]` section).
     pub fn set_contact(&mut self, c: &ContactConfig) -> Result<(), SceneError> {
         c.validate()?;
+        if self.precision() == Precision::F32 && c.mode == crate::contact::ContactMode::Swept {
+            return Err(SceneError::invalid(
+                "contact.mode",
+                "\"swept\"",
+                "sim.precision = \"f32\" is the fused sweep's, which takes contact springs: \
+                 use \"springs\"",
+            ));
+        }
         self.forces.contact = Contact::new(c);
         self.rebase();
         Ok(())
@@ -333,9 +341,29 @@ impl GoalSim {
         Ok(())
     }
 
-    /// Sets the integrator.
-    pub fn set_integrator(&mut self, integrator: Integrator) {
+    /// Sets the integrator. With `sim.precision = "f32"` only symplectic Euler is allowed (the
+    /// f32 sweep is its fused one): another is refused, naming `sim.precision`.
+    pub fn set_integrator(&mut self, integrator: Integrator) -> Result<(), SceneError> {
+        if self.precision() == Precision::F32 {
+            crate::integrate::SimConfig {
+                integrator,
+                precision: Precision::F32,
+                ..crate::integrate::SimConfig::default()
+            }
+            .validate()?;
+        }
         self.integrator = integrator;
+        Ok(())
+    }
+
+    /// The float type the net is stepped in (`sim.precision`).
+    #[must_use]
+    pub fn precision(&self) -> Precision {
+        if self.single.is_some() {
+            Precision::F32
+        } else {
+            Precision::F64
+        }
     }
 
     /// Sets the sub-steps per step (`sim.substeps`).

@@ -8,7 +8,7 @@ use crate::error::{SceneError, SimError};
 use crate::forces::{Extra, ForceList, ForceTerm, Gravity};
 use crate::implicit::{ImplicitEuler, ImplicitSystem};
 use crate::integrate::{self, Dynamics, Scratch, State, StiffnessBounds};
-use crate::integrate::{Integrator, Substeps};
+use crate::integrate::{Integrator, Precision, Substeps};
 use crate::net::DampingMode;
 use crate::net::{FusedScratch, Net};
 use crate::par::PARALLEL_THRESHOLD;
@@ -137,6 +137,8 @@ pub struct GoalSim {
     /// Partial results of the monitor pass, one per chunk.
     monitor_parts: Vec<MonitorPart>,
     fused: FusedScratch,
+    /// The f32 sweep's state and scratch (`sim.precision = "f32"`), or `None` in f64.
+    single: Option<Box<Single>>,
     /// Springs over the break force at the start of the (sub-)step, removed at its end.
     pending_tear: Vec<(usize, usize)>,
     /// Whether the last step is known to be finite (the fused step checks as it goes).
@@ -297,6 +299,7 @@ impl GoalSim {
             monitor: Monitor::default(),
             monitor_parts: vec![MonitorPart::default(); n.div_ceil(MONITOR_CHUNK).max(1)],
             fused: FusedScratch::default(),
+            single: (scene.sim.precision == Precision::F32).then(|| Box::new(Single::new(n))),
             pending_tear: Vec::new(),
             known_finite: false,
             fused_sums: None,
@@ -549,15 +552,25 @@ impl GoalSim {
             self.forces
                 .add_ball(&self.state.x, &self.state.v, n, &mut on_ball);
         }
-        let rep = self.net.fused_symplectic_step(
-            &mut self.state.x,
-            &mut self.state.v,
-            &self.inv_mass,
-            &self.forces,
-            ball,
-            h,
-            &mut self.fused,
-        );
+        let rep = match &mut self.single {
+            None => self.net.fused_symplectic_step(
+                &mut self.state.x,
+                &mut self.state.v,
+                &self.inv_mass,
+                &self.forces,
+                ball,
+                h,
+                &mut self.fused,
+            ),
+            Some(single) => single.step(
+                &self.net,
+                &mut self.state,
+                &self.inv_mass,
+                &self.forces,
+                ball,
+                h,
+            ),
+        };
         let w = self.inv_mass[n];
         let g = self.forces.acceleration();
         // A fixed ball (inverse mass 0) stays where it is; a free one always has w > 0.
@@ -650,5 +663,71 @@ impl GoalSim {
             rec.observe(self);
         }
         Ok(rec.summary(self, "scene"))
+    }
+}
+
+/// The f32 sweep's copy of the net's particles (`sim.precision = "f32"`). The f64 state stays
+/// the one every reader, setter and front end sees; each sub-step rounds the net's part of it
+/// to f32 here, sweeps in f32 and writes the result back (exactly: an f32 is an f64), so
+/// between steps the f64 state holds f32 values and the run is the f32 sweep's. The
+/// conversions cost two passes over the net (small beside a step's springs at the report's
+/// sizes; see the README's "Precision" section for what they cost at a million particles).
+#[derive(Debug, Clone, Default)]
+struct Single {
+    x: Vec3s<f32>,
+    v: Vec3s<f32>,
+    inv_mass: Vec<f32>,
+    scratch: FusedScratch<f32>,
+}
+
+impl Single {
+    fn new(n: usize) -> Single {
+        Single {
+            x: Vec3s::zeroed(n),
+            v: Vec3s::zeroed(n),
+            inv_mass: vec![0.0; n],
+            scratch: FusedScratch::default(),
+        }
+    }
+
+    /// One fused sub-step of the net's particles in f32 (the ball's entries of `state` are
+    /// left alone, as in f64).
+    fn step<T: ForceTerm + Sync>(
+        &mut self,
+        net: &Net,
+        state: &mut State,
+        inv_mass: &[f64],
+        terms: &T,
+        ball: [f64; 3],
+        h: f64,
+    ) -> crate::net::FusedReport {
+        let n = self.inv_mass.len();
+        for (d, &s) in self.inv_mass.iter_mut().zip(&inv_mass[..n]) {
+            *d = s as f32;
+        }
+        for (dst, src) in [(&mut self.x, &state.x), (&mut self.v, &state.v)] {
+            for (d, s) in dst.iter_mut().zip(src.iter()) {
+                for (d, &s) in d.iter_mut().zip(&s[..n]) {
+                    *d = s as f32;
+                }
+            }
+        }
+        let rep = net.fused_symplectic_step_f32(
+            &mut self.x,
+            &mut self.v,
+            &self.inv_mass,
+            terms,
+            ball,
+            h,
+            &mut self.scratch,
+        );
+        for (dst, src) in [(&mut state.x, &self.x), (&mut state.v, &self.v)] {
+            for (d, s) in dst.iter_mut().zip(src.iter()) {
+                for (d, &s) in d[..n].iter_mut().zip(s) {
+                    *d = f64::from(s);
+                }
+            }
+        }
+        rep
     }
 }

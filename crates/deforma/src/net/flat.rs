@@ -24,10 +24,11 @@
 //!    spring exactly, in the banded sweep's order (row, family, column).
 
 use super::kernel::{spring_row, Put, SpringRow};
+use super::real::{Real, RowBuf};
 use super::sweep::{FusedReport, Up};
 use super::update::{row_sums as sums_of, update};
 use super::{DampingMode, Net};
-use crate::term::{ForceTerm, Row};
+use crate::term::ForceTerm;
 use crate::Vec3s;
 
 /// The most particles the flat sweep takes. Its buffers (per family three force arrays and
@@ -44,31 +45,33 @@ pub(super) fn fits(nx: usize, ny: usize) -> bool {
     nx * ny <= FLAT_LIMIT
 }
 
-/// The flat sweep's buffers, kept between steps.
+/// The flat sweep's buffers in the sweep's float type, kept between steps.
 #[derive(Debug, Clone, Default)]
-pub(crate) struct FlatScratch {
+pub(crate) struct FlatScratch<R> {
     nx: usize,
     ny: usize,
     /// The families' offsets (di, dj) the buffers were made for.
     offsets: Vec<(isize, usize)>,
     /// Per family (pointing up): the force of spring t on its source end, per axis.
-    pub(super) force: Vec<[Vec<f64>; 3]>,
+    pub(super) force: Vec<[Vec<R>; 3]>,
     /// Per family: 1 where spring t has a far end on the grid, 0 where not.
-    pub(super) valid: Vec<Vec<f64>>,
+    pub(super) valid: Vec<Vec<R>>,
     /// Per family: the columns whose spring has no far end on the grid (i + di off it).
     wrap: Vec<Vec<usize>>,
     /// A family's mask with its broken springs cleared (families with broken springs).
-    mask: Vec<f64>,
+    mask: Vec<R>,
     /// The particles' summed spring forces, and the in-row springs' far ends (`h`).
-    pub(super) acc: Vec3s,
-    h: Vec3s,
+    pub(super) acc: Vec3s<R>,
+    h: Vec3s<R>,
+    /// A row in f64 for the force list, in a precision other than f64.
+    buf: RowBuf,
     /// Per family: whether its loop found a spring possibly over the limit.
     over: Vec<bool>,
     /// Stage 2's sums in order: (family, far ends or sources).
     ops: Vec<(usize, bool)>,
 }
 
-impl FlatScratch {
+impl<R: Real> FlatScratch<R> {
     fn fit(&mut self, nx: usize, ny: usize, ups: &[Up]) {
         let same_families = self.offsets.len() == ups.len()
             && self
@@ -85,7 +88,7 @@ impl FlatScratch {
         self.ny = ny;
         self.force = ups
             .iter()
-            .map(|_| std::array::from_fn(|_| vec![0.0; n]))
+            .map(|_| std::array::from_fn(|_| vec![R::ZERO; n]))
             .collect();
         self.valid = ups
             .iter()
@@ -94,9 +97,9 @@ impl FlatScratch {
                     .map(|t| {
                         let j = (t % nx) as isize + up.di;
                         if j >= 0 && j < nx as isize {
-                            1.0
+                            R::ONE
                         } else {
-                            0.0
+                            R::ZERO
                         }
                     })
                     .collect()
@@ -110,9 +113,9 @@ impl FlatScratch {
                     .collect()
             })
             .collect();
-        self.mask = vec![0.0; n];
-        self.acc = Vec3s::zeros(n);
-        self.h = Vec3s::zeros(n);
+        self.mask = vec![R::ZERO; n];
+        self.acc = Vec3s::zeroed(n);
+        self.h = Vec3s::zeroed(n);
     }
 }
 
@@ -124,16 +127,16 @@ fn offset(up: &Up, nx: usize) -> usize {
 impl Net {
     /// [`Net::fused_symplectic_step`] for a net that [`fits`]: the same result, bit for bit.
     #[allow(clippy::too_many_arguments)]
-    pub(super) fn flat_step<T: ForceTerm>(
+    pub(super) fn flat_step<R: Real, T: ForceTerm>(
         &self,
-        x: &mut Vec3s,
-        v: &mut Vec3s,
-        inv_mass: &[f64],
+        x: &mut Vec3s<R>,
+        v: &mut Vec3s<R>,
+        inv_mass: &[R],
         terms: &T,
         ball: [f64; 3],
         dt: f64,
         ups: &[Up],
-        flat: &mut FlatScratch,
+        flat: &mut FlatScratch<R>,
         row_sums: &mut [[f64; 7]],
     ) -> FusedReport {
         let (nx, ny) = (self.nx, self.ny);
@@ -148,7 +151,7 @@ impl Net {
             let o = offset(up, nx);
             let len = n - o;
             let fam = &self.families[up.fam];
-            let mask: &[f64] = if fam.row_broken.iter().all(|&b| b == 0) {
+            let mask: &[R] = if fam.row_broken.iter().all(|&b| b == 0) {
                 &flat.valid[u][..len]
             } else {
                 self.alive_mask(up, &flat.valid[u][..len], &mut flat.mask[..len]);
@@ -167,9 +170,9 @@ impl Net {
             let [fx, fy, fz] = &mut flat.force[u];
             let sink = Put([&mut fx[..len], &mut fy[..len], &mut fz[..len]]);
             over[u] = if axial {
-                spring_row::<true, true, _>(&args, sink)
+                spring_row::<R, true, true, _>(&args, sink)
             } else {
-                spring_row::<true, false, _>(&args, sink)
+                spring_row::<R, true, false, _>(&args, sink)
             };
             // The wrap-around pairs, which the banded sweep never computes, to +0 (masking
             // them left ±0 for a finite state, but 0 × ∞ = NaN where the state is not).
@@ -180,7 +183,7 @@ impl Net {
                     .filter(|&t| t < len)
                 {
                     for f in flat.force[u].iter_mut() {
-                        f[..len][t] = 0.0;
+                        f[..len][t] = R::ZERO;
                     }
                 }
             }
@@ -222,14 +225,14 @@ impl Net {
                     (dst, high)
                 };
                 match (k == 0, far) {
-                    (true, true) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s = 0.0 - f),
+                    (true, true) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s = R::ZERO - f),
                     // Only a net whose families all lie in rows (none pointing up) starts here.
-                    (true, false) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s = 0.0 + f),
+                    (true, false) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s = R::ZERO + f),
                     (false, true) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s -= f),
                     (false, false) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s += f),
                 }
                 if k == 0 {
-                    rest.fill(0.0);
+                    rest.fill(R::ZERO);
                 }
             }
         }
@@ -252,16 +255,15 @@ impl Net {
         for (r, sum) in row_sums.iter_mut().enumerate() {
             let s = r * nx..(r + 1) * nx;
             let mut ball_force = [0.0; 3];
-            let row = Row {
-                p0: s.start,
-                x: [&x0[s.clone()], &x1[s.clone()], &x2[s.clone()]],
-                v: [&v0[s.clone()], &v1[s.clone()], &v2[s.clone()]],
+            contacts += R::add_row(
+                terms,
+                s.start,
+                [&x0[s.clone()], &x1[s.clone()], &x2[s.clone()]],
+                [&v0[s.clone()], &v1[s.clone()], &v2[s.clone()]],
                 ball,
-            };
-            contacts += terms.add_row(
-                &row,
                 [&mut ax[s.clone()], &mut ay[s.clone()], &mut az[s]],
                 &mut ball_force,
+                &mut flat.buf,
             );
             sum[4..].copy_from_slice(&ball_force);
         }
@@ -272,8 +274,8 @@ impl Net {
             [&mut x0[..n], &mut x1[..n], &mut x2[..n]],
             [&mut v0[..n], &mut v1[..n], &mut v2[..n]],
             &inv_mass[..n],
-            terms.acceleration(),
-            dt,
+            terms.acceleration().map(R::of),
+            R::of(dt),
         );
         let mut finite = true;
         for (r, sum) in row_sums.iter_mut().enumerate() {
@@ -294,14 +296,14 @@ impl Net {
 
     /// `valid` with the family's broken springs cleared, into `mask` (spring t's alive bit
     /// sits at its source, or at its far end for a family stored pointing down).
-    fn alive_mask(&self, up: &Up, valid: &[f64], mask: &mut [f64]) {
+    fn alive_mask<R: Real>(&self, up: &Up, valid: &[R], mask: &mut [R]) {
         let nx = self.nx;
         let fam = &self.families[up.fam];
         for (r, (m, ok)) in mask.chunks_mut(nx).zip(valid.chunks(nx)).enumerate() {
             let brow = if up.bit_at_target { r + up.dj } else { r };
             if r + up.dj >= self.ny {
                 // Past the last row with far ends (the loop's last, partial row).
-                m.fill(0.0);
+                m.fill(R::ZERO);
                 continue;
             }
             if fam.row_broken[brow] == 0 {
@@ -316,36 +318,41 @@ impl Net {
                 } else {
                     i
                 };
-                *m = ok * ((words[c >> 6] >> (c & 63)) & 1) as f64;
+                *m = if (words[c >> 6] >> (c & 63)) & 1 == 1 {
+                    ok
+                } else {
+                    R::ZERO
+                };
             }
         }
     }
 
     /// The springs of family `up` from row r whose elastic tension is over the break force,
     /// pushed as (family, the particle that holds its alive bit).
-    fn tearing_in_row(
+    fn tearing_in_row<R: Real>(
         &self,
         up: &Up,
         r: usize,
-        x: &Vec3s,
-        valid: &[f64],
+        x: &Vec3s<R>,
+        valid: &[R],
         out: &mut Vec<(usize, usize)>,
     ) {
         let (nx, o) = (self.nx, offset(up, self.nx));
         let fam = &self.families[up.fam];
         let law = self.law();
         for t in r * nx..((r + 1) * nx).min(self.len() - o) {
-            if valid[t] == 0.0 {
+            if valid[t] == R::ZERO {
                 continue;
             }
             let bit = if up.bit_at_target { t + o } else { t };
             if !fam.is_alive(bit % nx, bit / nx) {
                 continue;
             }
+            // Measured in f64 whatever the sweep's precision (exact from f32).
             let d = [
-                x[0][t + o] - x[0][t],
-                x[1][t + o] - x[1][t],
-                x[2][t + o] - x[2][t],
+                x[0][t + o].wide() - x[0][t].wide(),
+                x[1][t + o].wide() - x[1][t].wide(),
+                x[2][t + o].wide() - x[2][t].wide(),
             ];
             if law.tears(super::spring::length(d), up.rest, self.break_force) {
                 out.push((up.fam, bit));

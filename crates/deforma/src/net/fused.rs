@@ -19,55 +19,59 @@
 use rayon::prelude::*;
 
 use super::kernel::{spring_row, Both, Sink, SpringRow, Src, Tgt};
+use super::real::{Real, RowBuf};
 use super::sweep::{FusedReport, Up};
 use super::update::update_row;
 use super::Net;
 use crate::net::DampingMode;
-use crate::term::{ForceTerm, Row};
+use crate::term::ForceTerm;
 use crate::Vec3s;
 
 /// One band's work: its index, its scratch, its ghost rows, and its rows of the six state arrays.
-type BandJob<'a> = (
+type BandJob<'a, R> = (
     usize,
     (
-        ((&'a mut Band, &'a [Vec<f64>; 6]), &'a mut [[f64; 7]]),
-        [&'a mut [f64]; 6],
+        ((&'a mut Band<R>, &'a [Vec<R>; 6]), &'a mut [[f64; 7]]),
+        [&'a mut [R]; 6],
     ),
 );
 
 #[derive(Debug, Clone, Default)]
-struct Band {
-    acc: [Vec3s; 3],
+struct Band<R> {
+    acc: [Vec3s<R>; 3],
     /// Forces on the far ends of the current row's in-row springs.
-    h: Vec3s,
-    mask: Vec<f64>,
+    h: Vec3s<R>,
+    mask: Vec<R>,
+    /// The row in f64 for the force list, in a precision other than f64.
+    buf: RowBuf,
     contacts: usize,
     over: Vec<(usize, usize)>,
     bad: bool,
 }
 
-/// Scratch of the fused step, kept between steps so a step allocates nothing.
+/// Scratch of the fused step in the float type `R` (`sim.precision`), kept between steps so a
+/// step allocates nothing.
 #[derive(Debug, Clone, Default)]
-pub struct FusedScratch {
+pub struct FusedScratch<R = f64> {
     nx: usize,
     band_rows: usize,
     fixed: bool,
     /// The flat sweep's buffers (a small net: [`super::flat`]).
     #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
-    pub(super) flat: super::flat::FlatScratch,
-    bands: Vec<Band>,
+    pub(super) flat: super::flat::FlatScratch<R>,
+    bands: Vec<Band<R>>,
     /// Per row: Σ|v|² and Σx (x, y, z) of its new state, and the contact force on the ball
     /// (x, y, z), summed in column order.
     pub(super) row_sums: Vec<[f64; 7]>,
     /// Per band, the old state (x0, x1, x2, v0, v1, v2) of rows b0 − 2, b0 − 1, b1, b1 + 1.
-    ghosts: Vec<[Vec<f64>; 6]>,
+    ghosts: Vec<[Vec<R>; 6]>,
     pub(super) ups: Vec<Up>,
 }
 
-impl FusedScratch {
+impl<R: Real> FusedScratch<R> {
     /// Scratch with a fixed band height, for tests: the result must not depend on it. It takes
     /// the banded sweep whatever the net's size (the default takes the flat one for a small net).
-    pub fn with_band_rows(rows: usize) -> FusedScratch {
+    pub fn with_band_rows(rows: usize) -> FusedScratch<R> {
         FusedScratch {
             band_rows: rows.max(1),
             fixed: true,
@@ -98,19 +102,22 @@ impl FusedScratch {
         {
             return;
         }
-        let row = || Vec3s::zeros(nx);
+        let row = || Vec3s::zeroed(nx);
         self.nx = nx;
         self.band_rows = band_rows;
         self.bands = (0..ny.div_ceil(band_rows))
             .map(|_| Band {
                 acc: [row(), row(), row()],
                 h: row(),
-                mask: vec![0.0; nx],
-                ..Band::default()
+                mask: vec![R::ZERO; nx],
+                contacts: 0,
+                over: Vec::new(),
+                bad: false,
+                buf: RowBuf::default(),
             })
             .collect();
         self.ghosts = (0..self.bands.len())
-            .map(|_| std::array::from_fn(|_| vec![0.0; 4 * nx]))
+            .map(|_| std::array::from_fn(|_| vec![R::ZERO; 4 * nx]))
             .collect();
     }
 }
@@ -158,7 +165,41 @@ impl Net {
         dt: f64,
         scratch: &mut FusedScratch,
     ) -> FusedReport {
-        let gravity = terms.acceleration();
+        self.fused_step(x, v, inv_mass, terms, ball, dt, scratch)
+    }
+
+    /// [`Net::fused_symplectic_step`] in f32 (`sim.precision = "f32"`): the state, the
+    /// inverse masses, the springs' forces and the update in f32, the force list's terms in
+    /// f64 from the f32 state (rounded once as they are added), the tension check and the
+    /// report's sums in f64. Bit-identical at any thread count, as in f64.
+    #[allow(clippy::too_many_arguments)]
+    pub fn fused_symplectic_step_f32<T: ForceTerm + Sync>(
+        &self,
+        x: &mut Vec3s<f32>,
+        v: &mut Vec3s<f32>,
+        inv_mass: &[f32],
+        terms: &T,
+        ball: [f64; 3],
+        dt: f64,
+        scratch: &mut FusedScratch<f32>,
+    ) -> FusedReport {
+        self.fused_step(x, v, inv_mass, terms, ball, dt, scratch)
+    }
+
+    /// The fused step in the float type `R`.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn fused_step<R: Lanes, T: ForceTerm + Sync>(
+        &self,
+        x: &mut Vec3s<R>,
+        v: &mut Vec3s<R>,
+        inv_mass: &[R],
+        terms: &T,
+        ball: [f64; 3],
+        dt: f64,
+        scratch: &mut FusedScratch<R>,
+    ) -> FusedReport {
+        let gravity = terms.acceleration().map(R::of);
+        let dt_r = R::of(dt);
         let (nx, ny) = (self.nx, self.ny);
         // From the net every step (a few families): a scratch may serve another net next.
         self.up_families(&mut scratch.ups);
@@ -188,7 +229,7 @@ impl Net {
         // Phase 1: copies of the rows each band reads but does not own, before any writes.
         if scratch.bands.len() > 1 {
             let (xs, vs) = (&*x, &*v);
-            let copy = |(b, ghost): (usize, &mut [Vec<f64>; 6])| {
+            let copy = |(b, ghost): (usize, &mut [Vec<R>; 6])| {
                 let b0 = b * band_rows;
                 let b1 = (b0 + band_rows).min(ny);
                 for (slot, r) in [
@@ -217,12 +258,12 @@ impl Net {
         // Phase 2: the sweep, each band writing only its own rows.
         let [x0, x1, x2] = x.split_mut();
         let [v0, v1, v2] = v.split_mut();
-        let work = |(b, (((band, ghost), sums), own)): BandJob| {
+        let work = |(b, (((band, ghost), sums), own)): BandJob<R>| {
             let b0 = b * band_rows;
             let b1 = (b0 + band_rows).min(ny);
             let mut own = own;
             self.sweep_band(
-                band, ghost, sums, &ups, b0, b1, &mut own, inv_mass, gravity, terms, ball, dt,
+                band, ghost, sums, &ups, b0, b1, &mut own, inv_mass, gravity, terms, ball, dt_r,
             );
         };
         if parallel {
@@ -278,27 +319,27 @@ impl Net {
 
     /// Rows b0..b1 of one band; `own` holds them (x0, x1, x2, v0, v1, v2), row b0 first.
     #[allow(clippy::too_many_arguments)]
-    fn sweep_band<T: ForceTerm>(
+    fn sweep_band<R: Lanes, T: ForceTerm>(
         &self,
-        band: &mut Band,
-        ghost: &[Vec<f64>; 6],
+        band: &mut Band<R>,
+        ghost: &[Vec<R>; 6],
         sums: &mut [[f64; 7]],
         ups: &[Up],
         b0: usize,
         b1: usize,
-        own: &mut [&mut [f64]; 6],
-        inv_mass: &[f64],
-        gravity: [f64; 3],
+        own: &mut [&mut [R]; 6],
+        inv_mass: &[R],
+        gravity: [R; 3],
         terms: &T,
         ball: [f64; 3],
-        dt: f64,
+        dt: R,
     ) {
         band.contacts = 0;
         band.over.clear();
         band.bad = false;
         for slot in band.acc.iter_mut() {
             for a in slot.iter_mut() {
-                a.fill(0.0);
+                a.fill(R::ZERO);
             }
         }
         let first = b0.saturating_sub(2);
@@ -323,7 +364,7 @@ impl Net {
             }
             let slot = &mut band.acc[r % 3];
             for a in slot.iter_mut() {
-                a.fill(0.0);
+                a.fill(R::ZERO);
             }
         }
     }
@@ -332,15 +373,15 @@ impl Net {
     /// (on the source end, and its negative on the far end), and the tension check.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn family_row(
+    fn family_row<R: Lanes>(
         &self,
-        band: &mut Band,
+        band: &mut Band<R>,
         up: &Up,
         r: usize,
         rt: usize,
         b0: usize,
         b1: usize,
-        rows: &Rows,
+        rows: &Rows<R>,
     ) {
         let nx = self.nx as isize;
         let di = up.di;
@@ -360,7 +401,11 @@ impl Net {
             let words = &fam.alive[brow * fam.wpr..(brow + 1) * fam.wpr];
             for (t, m) in band.mask[..len].iter_mut().enumerate() {
                 let c = bcol0 + t;
-                *m = ((words[c >> 6] >> (c & 63)) & 1) as f64;
+                *m = if (words[c >> 6] >> (c & 63)) & 1 == 1 {
+                    R::ONE
+                } else {
+                    R::ZERO
+                };
             }
         }
         let p0 = r * self.nx + i0;
@@ -391,7 +436,7 @@ impl Net {
                 &mut hy[j0..j0 + len],
                 &mut hz[j0..j0 + len],
             ];
-            springs(&args, intact, axial, Both(src, tgt))
+            R::both(&args, intact, axial, Both(src, tgt))
         } else {
             let [s0, s1, s2] = &mut band.acc;
             let (src, tgt) = match (r % 3, rt % 3) {
@@ -412,9 +457,9 @@ impl Net {
                 &mut tz[j0..j0 + len],
             ];
             match (src_in, tgt_in) {
-                (true, true) => springs(&args, intact, axial, Both(src, tgt)),
-                (true, false) => springs(&args, intact, axial, Src(src)),
-                (false, true) => springs(&args, intact, axial, Tgt(tgt)),
+                (true, true) => R::both(&args, intact, axial, Both(src, tgt)),
+                (true, false) => R::src(&args, intact, axial, Src(src)),
+                (false, true) => R::tgt(&args, intact, axial, Tgt(tgt)),
                 (false, false) => false,
             }
         };
@@ -423,9 +468,14 @@ impl Net {
             let [xq, yq, zq] = args.xq;
             let law = self.law();
             for t in 0..len {
-                let d = [xq[t] - xp[t], yq[t] - yp[t], zq[t] - zp[t]];
+                // Measured in f64 whatever the sweep's precision (exact from f32).
+                let d = [
+                    xq[t].wide() - xp[t].wide(),
+                    yq[t].wide() - yp[t].wide(),
+                    zq[t].wide() - zp[t].wide(),
+                ];
                 let l = super::spring::length(d);
-                if (intact || band.mask[t] > 0.0) && law.tears(l, up.rest, self.break_force) {
+                if (intact || band.mask[t] > R::ZERO) && law.tears(l, up.rest, self.break_force) {
                     let src = if up.bit_at_target { q0 + t } else { p0 + t };
                     band.over.push((up.fam, src));
                 }
@@ -435,18 +485,18 @@ impl Net {
 
     /// The force list's terms, gravity and the symplectic-Euler update of row r, in place.
     #[allow(clippy::too_many_arguments)]
-    fn integrate_row<T: ForceTerm>(
+    fn integrate_row<R: Real, T: ForceTerm>(
         &self,
-        band: &mut Band,
+        band: &mut Band<R>,
         sum: &mut [f64; 7],
         r: usize,
         b0: usize,
-        own: &mut [&mut [f64]; 6],
-        inv_mass: &[f64],
-        gravity: [f64; 3],
+        own: &mut [&mut [R]; 6],
+        inv_mass: &[R],
+        gravity: [R; 3],
         terms: &T,
         ball: [f64; 3],
-        dt: f64,
+        dt: R,
     ) {
         let nx = self.nx;
         let p0 = r * nx;
@@ -454,25 +504,24 @@ impl Net {
         let acc = &mut band.acc[r % 3];
         let mut ball_force = [0.0; 3];
         {
-            let row = Row {
+            let [ax, ay, az] = acc.split_mut();
+            band.contacts += R::add_row(
+                terms,
                 p0,
-                x: [
+                [
                     &own[0][o0..o0 + nx],
                     &own[1][o0..o0 + nx],
                     &own[2][o0..o0 + nx],
                 ],
-                v: [
+                [
                     &own[3][o0..o0 + nx],
                     &own[4][o0..o0 + nx],
                     &own[5][o0..o0 + nx],
                 ],
                 ball,
-            };
-            let [ax, ay, az] = acc.split_mut();
-            band.contacts += terms.add_row(
-                &row,
                 [&mut ax[..], &mut ay[..], &mut az[..]],
                 &mut ball_force,
+                &mut band.buf,
             );
         }
         let w = &inv_mass[p0..p0 + nx];
@@ -512,20 +561,20 @@ impl Net {
 
 /// The rows a band reads: its own (row b0 first) and its ghost rows (b0 − 2, b0 − 1, b1,
 /// b1 + 1), for x0, x1, x2, v0, v1, v2.
-struct Rows<'a> {
-    own: [&'a [f64]; 6],
-    ghost_rows: [&'a [f64]; 6],
+struct Rows<'a, R> {
+    own: [&'a [R]; 6],
+    ghost_rows: [&'a [R]; 6],
     nx: usize,
     b0: usize,
     b1: usize,
 }
 
-impl Rows<'_> {
+impl<R> Rows<'_, R> {
     /// The six arrays of row r (b0 − 2 ≤ r < b1 + 2).
     #[inline(always)]
-    fn row(&self, r: usize) -> [&[f64]; 6] {
+    fn row(&self, r: usize) -> [&[R]; 6] {
         let nx = self.nx;
-        let (src, o): (&[&[f64]; 6], usize) = if r < self.b0 {
+        let (src, o): (&[&[R]; 6], usize) = if r < self.b0 {
             (&self.ghost_rows, (r + 2 - self.b0) * nx)
         } else if r >= self.b1 {
             (&self.ghost_rows, (2 + r - self.b1) * nx)
@@ -533,6 +582,49 @@ impl Rows<'_> {
             (&self.own, (r - self.b0) * nx)
         };
         std::array::from_fn(|a| &src[a][o..o + nx])
+    }
+}
+
+/// The row loop for each sink in one precision: rows with every spring whole and relative
+/// damping (the common case) take the AVX-512 loop in f64 where the build has AVX-512F; every
+/// other row, and f32 everywhere, the portable loop ([`spring_row`], which the compiler
+/// vectorises to the build's width).
+pub(super) trait Lanes: Real {
+    /// Forces on both ends.
+    fn both(a: &SpringRow<Self>, intact: bool, axial: bool, sink: Both<Self>) -> bool;
+    /// Forces on the source ends only.
+    fn src(a: &SpringRow<Self>, intact: bool, axial: bool, sink: Src<Self>) -> bool;
+    /// Forces on the far ends only.
+    fn tgt(a: &SpringRow<Self>, intact: bool, axial: bool, sink: Tgt<Self>) -> bool;
+}
+
+impl Lanes for f64 {
+    #[inline(always)]
+    fn both(a: &SpringRow, intact: bool, axial: bool, sink: Both) -> bool {
+        wide(a, intact, axial, sink)
+    }
+    #[inline(always)]
+    fn src(a: &SpringRow, intact: bool, axial: bool, sink: Src) -> bool {
+        wide(a, intact, axial, sink)
+    }
+    #[inline(always)]
+    fn tgt(a: &SpringRow, intact: bool, axial: bool, sink: Tgt) -> bool {
+        wide(a, intact, axial, sink)
+    }
+}
+
+impl Lanes for f32 {
+    #[inline(always)]
+    fn both(a: &SpringRow<f32>, intact: bool, axial: bool, sink: Both<f32>) -> bool {
+        portable(a, intact, axial, sink)
+    }
+    #[inline(always)]
+    fn src(a: &SpringRow<f32>, intact: bool, axial: bool, sink: Src<f32>) -> bool {
+        portable(a, intact, axial, sink)
+    }
+    #[inline(always)]
+    fn tgt(a: &SpringRow<f32>, intact: bool, axial: bool, sink: Tgt<f32>) -> bool {
+        portable(a, intact, axial, sink)
     }
 }
 
@@ -545,21 +637,32 @@ trait Wide {}
 #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
 impl<T> Wide for T {}
 
-/// Dispatches to the monomorphised spring loop: rows with every spring whole and relative
-/// damping (the common case) to the AVX-512 loop where the build has AVX-512F.
+/// The f64 dispatch: whole rows with relative damping to the AVX-512 loop where the build has
+/// AVX-512F, the rest to the portable loop.
 #[inline(always)]
-fn springs<S: Sink + Wide>(a: &SpringRow, intact: bool, axial: bool, sink: S) -> bool {
+fn wide<S: Sink + Wide>(a: &SpringRow, intact: bool, axial: bool, sink: S) -> bool {
     match (intact, axial) {
         #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
         (true, false) => super::avx512::springs(a, sink),
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
-        (true, false) => spring_row::<false, false, S>(a, sink),
-        (true, true) => spring_row::<false, true, S>(a, sink),
-        (false, false) => spring_row::<true, false, S>(a, sink),
-        (false, true) => spring_row::<true, true, S>(a, sink),
+        _ => portable(a, intact, axial, sink),
+    }
+}
+
+/// Dispatches to the monomorphised portable loop.
+#[inline(always)]
+fn portable<R: Real, S: Sink<R>>(a: &SpringRow<R>, intact: bool, axial: bool, sink: S) -> bool {
+    match (intact, axial) {
+        (true, false) => spring_row::<R, false, false, S>(a, sink),
+        (true, true) => spring_row::<R, false, true, S>(a, sink),
+        (false, false) => spring_row::<R, true, false, S>(a, sink),
+        (false, true) => spring_row::<R, true, true, S>(a, sink),
     }
 }
 
 #[cfg(test)]
 #[path = "fused_tests.rs"]
 mod tests;
+
+#[cfg(test)]
+#[path = "precision_tests.rs"]
+mod precision_tests;

@@ -2,22 +2,23 @@
 //! [`Sink`] (both ends, the source end only, or the far end only), in a loop written to
 //! vectorise. The force is [`SpringLaw::force`], the one spring law.
 
-use super::spring::{fma, SpringLaw};
+use super::real::Real;
+use super::spring::SpringLaw;
 use super::DampingMode;
 
-/// The inputs of one row of springs: source ends p, far ends q.
-pub(super) struct SpringRow<'a> {
-    pub(super) xp: [&'a [f64]; 3],
-    pub(super) xq: [&'a [f64]; 3],
-    pub(super) vp: [&'a [f64]; 3],
-    pub(super) vq: [&'a [f64]; 3],
-    pub(super) mask: &'a [f64],
+/// The inputs of one row of springs: source ends p, far ends q, in the sweep's float type.
+pub(super) struct SpringRow<'a, R = f64> {
+    pub(super) xp: [&'a [R]; 3],
+    pub(super) xq: [&'a [R]; 3],
+    pub(super) vp: [&'a [R]; 3],
+    pub(super) vq: [&'a [R]; 3],
+    pub(super) mask: &'a [R],
     pub(super) law: SpringLaw,
     pub(super) rest: f64,
     pub(super) limit: f64,
 }
 
-impl SpringRow<'_> {
+impl<R> SpringRow<'_, R> {
     /// See [`SpringLaw::tear_length2`].
     pub(super) fn tension_limit2(&self) -> f64 {
         self.law.tear_length2(self.rest, self.limit)
@@ -25,34 +26,34 @@ impl SpringRow<'_> {
 }
 
 /// Where the force of spring t goes.
-pub(super) trait Sink {
-    fn put(&mut self, t: usize, f: [f64; 3]);
+pub(super) trait Sink<R = f64> {
+    fn put(&mut self, t: usize, f: [R; 3]);
 }
 
 /// Added at the source end, subtracted at the far end.
-pub(super) struct Both<'a>(pub(super) [&'a mut [f64]; 3], pub(super) [&'a mut [f64]; 3]);
+pub(super) struct Both<'a, R = f64>(pub(super) [&'a mut [R]; 3], pub(super) [&'a mut [R]; 3]);
 /// Source end only (the far end lies in another band).
-pub(super) struct Src<'a>(pub(super) [&'a mut [f64]; 3]);
+pub(super) struct Src<'a, R = f64>(pub(super) [&'a mut [R]; 3]);
 /// Far end only (a halo row: the source lies in the band below).
-pub(super) struct Tgt<'a>(pub(super) [&'a mut [f64]; 3]);
+pub(super) struct Tgt<'a, R = f64>(pub(super) [&'a mut [R]; 3]);
 
-/// Stored, one entry per spring (the flat sweep's per-family buffers).
-#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
-pub(super) struct Put<'a>(pub(super) [&'a mut [f64]; 3]);
+/// Stored, one entry per spring (the flat sweep's per-family buffers; the tests' too).
+#[cfg(any(test, not(all(target_arch = "x86_64", target_feature = "avx512f"))))]
+pub(super) struct Put<'a, R = f64>(pub(super) [&'a mut [R]; 3]);
 
-#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
-impl Sink for Put<'_> {
+#[cfg(any(test, not(all(target_arch = "x86_64", target_feature = "avx512f"))))]
+impl<R: Real> Sink<R> for Put<'_, R> {
     #[inline(always)]
-    fn put(&mut self, t: usize, f: [f64; 3]) {
+    fn put(&mut self, t: usize, f: [R; 3]) {
         for a in 0..3 {
             self.0[a][t] = f[a];
         }
     }
 }
 
-impl Sink for Both<'_> {
+impl<R: Real> Sink<R> for Both<'_, R> {
     #[inline(always)]
-    fn put(&mut self, t: usize, f: [f64; 3]) {
+    fn put(&mut self, t: usize, f: [R; 3]) {
         for a in 0..3 {
             self.0[a][t] += f[a];
             self.1[a][t] -= f[a];
@@ -60,18 +61,18 @@ impl Sink for Both<'_> {
     }
 }
 
-impl Sink for Src<'_> {
+impl<R: Real> Sink<R> for Src<'_, R> {
     #[inline(always)]
-    fn put(&mut self, t: usize, f: [f64; 3]) {
+    fn put(&mut self, t: usize, f: [R; 3]) {
         for a in 0..3 {
             self.0[a][t] += f[a];
         }
     }
 }
 
-impl Sink for Tgt<'_> {
+impl<R: Real> Sink<R> for Tgt<'_, R> {
     #[inline(always)]
-    fn put(&mut self, t: usize, f: [f64; 3]) {
+    fn put(&mut self, t: usize, f: [R; 3]) {
         for a in 0..3 {
             self.0[a][t] -= f[a];
         }
@@ -84,8 +85,8 @@ impl Sink for Tgt<'_> {
 /// only. Written so the loop vectorises: no branches, no order-dependent floating-point
 /// reductions.
 #[inline(always)]
-pub(super) fn spring_row<const MASKED: bool, const AXIAL: bool, S: Sink>(
-    a: &SpringRow,
+pub(super) fn spring_row<R: Real, const MASKED: bool, const AXIAL: bool, S: Sink<R>>(
+    a: &SpringRow<R>,
     mut sink: S,
 ) -> bool {
     let len = a.mask.len();
@@ -103,16 +104,16 @@ pub(super) fn spring_row<const MASKED: bool, const AXIAL: bool, S: Sink>(
         },
         ..a.law
     };
-    let rest = a.rest;
-    let lim2 = a.tension_limit2();
+    let rest = R::of(a.rest);
+    let lim2 = R::tear_bound(a.tension_limit2());
     let mut over = false;
     for t in 0..len {
         let d = [xq[t] - xp[t], yq[t] - yp[t], zq[t] - zp[t]];
-        let l2 = fma(d[0], d[0], fma(d[1], d[1], d[2] * d[2]));
-        let m = if MASKED { mask[t] } else { 1.0 };
-        over |= (l2 > lim2) & (m > 0.0);
+        let l2 = R::fma(d[0], d[0], R::fma(d[1], d[1], d[2] * d[2]));
+        let m = if MASKED { mask[t] } else { R::ONE };
+        over |= (l2 > lim2) & (m > R::ZERO);
         let dv = [vxq[t] - vxp[t], vyq[t] - vyp[t], vzq[t] - vzp[t]];
-        let f = law.force(d, dv, rest, m);
+        let f = law.force_in(d, dv, rest, m);
         sink.put(t, f);
     }
     over

@@ -11,6 +11,7 @@ mod config;
 mod flat;
 mod fused;
 mod kernel;
+pub mod real;
 pub mod spring;
 mod sweep;
 mod update;

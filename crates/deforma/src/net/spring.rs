@@ -15,17 +15,14 @@
 //! a refined reciprocal square root instead of a division), pinned to it by the fused-step
 //! test (`fused_step_matches_the_reference_and_is_independent_of_bands`).
 
+use super::real::Real;
 use super::DampingMode;
 
 /// `a * b + c`, fused into one rounding where the CPU has FMA (the build's target features
 /// decide, so a given binary gives the same bits whatever the thread count), two otherwise.
 #[inline(always)]
 pub fn fma(a: f64, b: f64, c: f64) -> f64 {
-    if cfg!(target_feature = "fma") {
-        a.mul_add(b, c)
-    } else {
-        a * b + c
-    }
+    <f64 as Real>::fma(a, b, c)
 }
 
 /// The length of a spring's vector d, as the tear test and the energy measure it.
@@ -53,11 +50,20 @@ impl SpringLaw {
     #[inline(always)]
     #[must_use]
     pub fn force(&self, d: [f64; 3], dv: [f64; 3], rest: f64, alive: f64) -> [f64; 3] {
-        let (k, kd) = (self.stiffness, self.damping);
+        self.force_in(d, dv, rest, alive)
+    }
+
+    /// [`SpringLaw::force`] computed in the float type `R` (`sim.precision`): the law's
+    /// parameters rounded to `R`, every operation in `R`. For `f64` it is `force` itself.
+    #[inline(always)]
+    #[must_use]
+    pub fn force_in<R: Real>(&self, d: [R; 3], dv: [R; 3], rest: R, alive: R) -> [R; 3] {
+        let (k, kd) = (R::of(self.stiffness), R::of(self.damping));
+        let fma = R::fma;
         let [dx, dy, dz] = d;
         let l2 = fma(dx, dx, fma(dy, dy, dz * dz));
         let l = l2.sqrt();
-        let inv_l = if l > 0.0 { 1.0 / l } else { 0.0 };
+        let inv_l = if l > R::ZERO { R::ONE / l } else { R::ZERO };
         // k (l − L) / l = k − k L / l
         let e = fma(-(k * rest), inv_l, k) * alive;
         let [dvx, dvy, dvz] = dv;

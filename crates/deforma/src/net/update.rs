@@ -1,18 +1,21 @@
 //! What both fused sweeps (`fused.rs` in bands of rows, `flat.rs` for a small net) do after
 //! the forces: the symplectic-Euler update of particles in place, and a row's sums for the
 //! divergence watch, in a fixed order (the same bits whatever the band cut or the sweep).
+//! Generic over the sweep's float type; the sums are taken in f64 whatever it is.
+
+use super::real::Real;
 
 /// Gravity and the symplectic-Euler update of one row in place (see [`update`]), and the row's
 /// sums ([`row_sums`]) while it is in cache.
 #[inline(always)]
-pub(super) fn update_row(
-    f: [&[f64]; 3],
-    h: [&mut [f64]; 3],
-    x: [&mut [f64]; 3],
-    v: [&mut [f64]; 3],
-    w: &[f64],
-    gravity: [f64; 3],
-    dt: f64,
+pub(super) fn update_row<R: Real>(
+    f: [&[R]; 3],
+    h: [&mut [R]; 3],
+    x: [&mut [R]; 3],
+    v: [&mut [R]; 3],
+    w: &[R],
+    gravity: [R; 3],
+    dt: R,
 ) -> [f64; 4] {
     let [x0, x1, x2] = x;
     let [v0, v1, v2] = v;
@@ -32,14 +35,14 @@ pub(super) fn update_row(
 /// (g only where w > 0), x ← x + dt v; `h` (the far ends' forces of in-row springs) is zeroed
 /// for the next step. Each particle on its own: any span of particles gives the same bits.
 #[inline(always)]
-pub(super) fn update(
-    f: [&[f64]; 3],
-    h: [&mut [f64]; 3],
-    x: [&mut [f64]; 3],
-    v: [&mut [f64]; 3],
-    w: &[f64],
-    gravity: [f64; 3],
-    dt: f64,
+pub(super) fn update<R: Real>(
+    f: [&[R]; 3],
+    h: [&mut [R]; 3],
+    x: [&mut [R]; 3],
+    v: [&mut [R]; 3],
+    w: &[R],
+    gravity: [R; 3],
+    dt: R,
 ) {
     let n = w.len();
     for (a, ((h, xs), vs)) in h.into_iter().zip(x).zip(v).enumerate() {
@@ -48,9 +51,9 @@ pub(super) fn update(
         let (h, xs, vs) = (&mut h[..n], &mut xs[..n], &mut vs[..n]);
         // Two simple passes (in L1 by now), each of which vectorises.
         for (((v, &f), h), &w) in vs.iter_mut().zip(f).zip(h.iter_mut()).zip(w) {
-            let gs = if w > 0.0 { g } else { 0.0 };
+            let gs = if w > R::ZERO { g } else { R::ZERO };
             *v += dt * ((f + *h) * w + gs);
-            *h = 0.0;
+            *h = R::ZERO;
         }
         for (x, &v) in xs.iter_mut().zip(vs.iter()) {
             *x += dt * v;
@@ -63,7 +66,7 @@ pub(super) fn update(
 /// check: a NaN or an infinity in the row makes them non-finite (v² ≥ 0 never cancels; so do
 /// |v| > 1e154 and an overflowing Σx, which only an exploded state reaches).
 #[inline(always)]
-pub(super) fn row_sums(x: [&[f64]; 3], v: [&[f64]; 3]) -> [f64; 4] {
+pub(super) fn row_sums<R: Real>(x: [&[R]; 3], v: [&[R]; 3]) -> [f64; 4] {
     let nx = x[0].len();
     let mut v2 = [0.0f64; 8];
     let mut sx = [[0.0f64; 8]; 3];
@@ -73,13 +76,15 @@ pub(super) fn row_sums(x: [&[f64]; 3], v: [&[f64]; 3]) -> [f64; 4] {
         let full = nx - nx % 8;
         for (xs, vs) in xs[..full].chunks_exact(8).zip(vs[..full].chunks_exact(8)) {
             for l in 0..8 {
-                v2[l] += vs[l] * vs[l];
-                lanes[l] += xs[l];
+                let v = vs[l].wide();
+                v2[l] += v * v;
+                lanes[l] += xs[l].wide();
             }
         }
         for i in full..nx {
-            v2[i - full] += vs[i] * vs[i];
-            lanes[i - full] += xs[i];
+            let v = vs[i].wide();
+            v2[i - full] += v * v;
+            lanes[i - full] += xs[i].wide();
         }
     }
     let sx = sx.map(|l| lane_sum(&l));

@@ -21,7 +21,7 @@ pub use overrides::{apply_override, parse_value, set_key};
 pub use crate::body::{BallConfig, BallMode};
 pub use crate::check::num;
 pub use crate::contact::{ContactConfig, ContactMode};
-pub use crate::integrate::{Integrator, SimConfig, Substeps, MAX_STEPS};
+pub use crate::integrate::{Integrator, Precision, SimConfig, Substeps, MAX_STEPS};
 pub use crate::net::{DampingMode, Layout, NetConfig, Pinned};
 pub use crate::wind::WindConfig;
 
@@ -207,6 +207,14 @@ impl Scene {
                 ball.validate_goal()?;
                 let contact = self.contact_or_default();
                 contact.validate()?;
+                if self.sim.precision == Precision::F32 && contact.mode == ContactMode::Swept {
+                    return Err(SceneError::invalid(
+                        "sim.precision",
+                        "\"f32\"",
+                        "f32 is the fused sweep's, which takes contact springs: use \
+                         contact.mode = \"springs\" (now \"swept\") or sim.precision = \"f64\"",
+                    ));
+                }
                 if let Some(w) = &self.wind {
                     w.validate()?;
                 }
@@ -233,6 +241,13 @@ impl Scene {
                 Ok(())
             }
             SceneKind::Sea => {
+                if self.sim.precision == Precision::F32 {
+                    return Err(SceneError::invalid(
+                        "sim.precision",
+                        "\"f32\"",
+                        "f32 steps a goal net; a sea is computed in f64: use \"f64\"",
+                    ));
+                }
                 if self.ball_or_default().fixed {
                     return Err(SceneError::invalid(
                         "ball.fixed",

@@ -1,0 +1,277 @@
+//! Tests of the sweeps in f32 (`sim.precision = "f32"`): the row kernel against the spring law
+//! in f32 evaluated one spring at a time, the f32 step against the f64 step to f32's rounding,
+//! every band cut and the flat sweep to the same bits, and the tension pre-check that never
+//! hides a spring over the limit.
+
+use super::*;
+use crate::contact::{Contact, ContactConfig};
+use crate::net::kernel::{spring_row, SpringRow};
+use crate::net::spring::SpringLaw;
+use crate::net::{Layout, NetConfig, Pinned};
+
+/// A small deterministic generator (uniform in −1..1).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+}
+
+/// f32's unit roundoff, 2⁻²⁴.
+const U32: f64 = 5.960464477539063e-8;
+
+fn narrow(v: &Vec3s) -> Vec3s<f32> {
+    let mut o = Vec3s::<f32>::zeroed(v.len());
+    for (d, s) in o.iter_mut().zip(v.iter()) {
+        for (d, &s) in d.iter_mut().zip(s) {
+            *d = s as f32;
+        }
+    }
+    o
+}
+
+fn widen(v: &Vec3s<f32>) -> Vec3s {
+    Vec3s::from_axes(std::array::from_fn(|a| {
+        v[a].iter().map(|&s| f64::from(s)).collect()
+    }))
+}
+
+/// A 37 × 29 structural-shear-bend net (the flat sweep's size), displaced and moving, with a
+/// scattered set of springs cut; its state already in f32 (so both precisions start alike).
+fn setup(mode: DampingMode) -> (Net, Vec3s, Vec3s, Vec<f64>, Contact) {
+    let cfg = NetConfig {
+        nodes: [37, 29],
+        spacing: [2.0, 1.5],
+        layout: Layout::StructuralShearBend,
+        pinned: Pinned::Corners,
+        damping_mode: mode,
+        break_force: 30.0,
+        ..NetConfig::default()
+    };
+    let mut net = Net::new(&cfg);
+    let mut rng = Lcg(11);
+    let mut x = net.rest_positions();
+    let mut v = crate::integrate::zeros3(net.len());
+    for a in 0..3 {
+        for p in 0..net.len() {
+            x[a][p] = f64::from((x[a][p] + 0.3 * rng.next()) as f32);
+            v[a][p] = f64::from(rng.next() as f32);
+        }
+    }
+    for f in 0..net.families.len() {
+        for p in (f * 7..net.len()).step_by(53) {
+            net.families[f].cut(p % net.nx, p / net.nx);
+        }
+    }
+    let w = net
+        .pinned
+        .iter()
+        .map(|&p| if p { 0.0 } else { 8.0 })
+        .collect();
+    let contact = Contact::new(&ContactConfig {
+        activation_distance: 6.0,
+        rest_length: 6.0,
+        ..ContactConfig::default()
+    });
+    (net, x, v, w, contact)
+}
+
+fn list(contact: &Contact) -> crate::forces::ForceList {
+    crate::forces::ForceList {
+        gravity: crate::forces::Gravity {
+            acceleration: [0.0, -9.81, 0.0],
+        },
+        contact: contact.clone(),
+        extra: Vec::new(),
+    }
+}
+
+#[test]
+fn the_f32_row_kernel_is_the_f32_law_spring_by_spring() {
+    let mut rng = Lcg(3);
+    let n = 203; // not a multiple of any vector width: the loop's tail runs too
+    let col =
+        |rng: &mut Lcg, s: f64| -> Vec<f32> { (0..n).map(|_| (s * rng.next()) as f32).collect() };
+    let xp: [Vec<f32>; 3] = std::array::from_fn(|_| col(&mut rng, 3.0));
+    let xq: [Vec<f32>; 3] = std::array::from_fn(|_| col(&mut rng, 3.0));
+    let vp: [Vec<f32>; 3] = std::array::from_fn(|_| col(&mut rng, 2.0));
+    let vq: [Vec<f32>; 3] = std::array::from_fn(|_| col(&mut rng, 2.0));
+    let mask: Vec<f32> = (0..n).map(|t| if t % 5 == 3 { 0.0 } else { 1.0 }).collect();
+    for mode in [DampingMode::Relative, DampingMode::Axial] {
+        let law = SpringLaw {
+            stiffness: 70.0,
+            damping: 0.9,
+            mode,
+        };
+        let row = SpringRow {
+            xp: std::array::from_fn(|a| &xp[a][..]),
+            xq: std::array::from_fn(|a| &xq[a][..]),
+            vp: std::array::from_fn(|a| &vp[a][..]),
+            vq: std::array::from_fn(|a| &vq[a][..]),
+            mask: &mask,
+            law,
+            rest: 1.7,
+            limit: f64::INFINITY,
+        };
+        let mut out: [Vec<f32>; 3] = std::array::from_fn(|_| vec![f32::NAN; n]);
+        {
+            let [a, b, c] = &mut out;
+            let sink = crate::net::kernel::Put([&mut a[..], &mut b[..], &mut c[..]]);
+            match mode {
+                DampingMode::Relative => spring_row::<f32, true, false, _>(&row, sink),
+                DampingMode::Axial => spring_row::<f32, true, true, _>(&row, sink),
+            };
+        }
+        for t in 0..n {
+            let d = std::array::from_fn(|a| xq[a][t] - xp[a][t]);
+            let dv = std::array::from_fn(|a| vq[a][t] - vp[a][t]);
+            let f = law.force_in::<f32>(d, dv, 1.7, mask[t]);
+            let f64_law = law.force(d.map(f64::from), dv.map(f64::from), 1.7, f64::from(mask[t]));
+            // The scale of the force's terms: |k (l − L)| + k L and kd |dv| (2 for axial).
+            let l = d.iter().map(|&c| f64::from(c).powi(2)).sum::<f64>().sqrt();
+            let dvn = dv.iter().map(|&c| f64::from(c).powi(2)).sum::<f64>().sqrt();
+            let scale = 70.0 * (l + 1.7) + 2.0 * 0.9 * dvn;
+            for a in 0..3 {
+                assert_eq!(out[a][t].to_bits(), f[a].to_bits(), "{mode:?} spring {t}");
+                // And the f32 law is the f64 one to f32's rounding: a few dozen roundings of
+                // at most u each, on terms of the size `scale`.
+                let err = (f64::from(f[a]) - f64_law[a]).abs();
+                assert!(
+                    err <= 32.0 * U32 * scale,
+                    "{mode:?} {t} {a}: {err:e} / {scale}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_f32_pre_check_never_hides_a_spring_over_the_limit() {
+    // Springs whose f64 length puts their tension a hair over or under the limit, in every
+    // direction: each one the exact test tears must be flagged by the kernel's f32 l² test.
+    let mut rng = Lcg(5);
+    let law = SpringLaw {
+        stiffness: 500.0,
+        damping: 0.0,
+        mode: DampingMode::Relative,
+    };
+    let (rest, limit) = (1.3, 40.0);
+    let n = 4000;
+    let mut xq: [Vec<f32>; 3] = std::array::from_fn(|_| vec![0.0; n]);
+    let tears: Vec<bool> = (0..n)
+        .map(|t| {
+            let dir = [rng.next(), rng.next(), rng.next() + 2.0];
+            let norm = dir.iter().map(|c| c * c).sum::<f64>().sqrt();
+            let l = (rest + limit / law.stiffness) * (1.0 + 3e-7 * rng.next());
+            for a in 0..3 {
+                xq[a][t] = (dir[a] / norm * l) as f32;
+            }
+            let d = std::array::from_fn(|a| f64::from(xq[a][t]));
+            law.tears(crate::net::spring::length(d), rest, limit)
+        })
+        .collect();
+    assert!(tears.iter().any(|&b| b) && tears.iter().any(|&b| !b));
+    for t in 0..n {
+        let one = |v: &[f32]| vec![v[t]];
+        let q: [Vec<f32>; 3] = std::array::from_fn(|a| one(&xq[a]));
+        let z = [0.0f32];
+        let mask = [1.0f32];
+        let row = SpringRow {
+            xp: [&z[..], &z[..], &z[..]],
+            xq: [&q[0][..], &q[1][..], &q[2][..]],
+            vp: [&z[..], &z[..], &z[..]],
+            vq: [&z[..], &z[..], &z[..]],
+            mask: &mask,
+            law,
+            rest,
+            limit,
+        };
+        let mut f: [Vec<f32>; 3] = std::array::from_fn(|_| vec![0.0]);
+        let [a, b, c] = &mut f;
+        let sink = crate::net::kernel::Put([&mut a[..], &mut b[..], &mut c[..]]);
+        let over = spring_row::<f32, true, false, _>(&row, sink);
+        assert!(
+            over || !tears[t],
+            "spring {t} tears but the f32 pre-check missed it"
+        );
+    }
+}
+
+#[test]
+fn the_f32_step_is_the_f64_step_to_f32_rounding_and_the_same_bits_for_any_cut() {
+    for mode in [DampingMode::Relative, DampingMode::Axial] {
+        let (net, x, v, w, contact) = setup(mode);
+        let n = net.len();
+        let ball = [1.0, 0.5, 3.0];
+        let dt = 1e-3;
+        let terms = list(&contact);
+        let (mut x64, mut v64) = (x.clone(), v.clone());
+        let rep64 = net.fused_symplectic_step(
+            &mut x64,
+            &mut v64,
+            &w,
+            &terms,
+            ball,
+            dt,
+            &mut FusedScratch::default(),
+        );
+        let w32: Vec<f32> = w.iter().map(|&m| m as f32).collect();
+        let mut results = Vec::new();
+        // 0: the default scratch (the flat sweep in builds without AVX-512).
+        for rows in [0, 29, 1, 2, 5, 8] {
+            let (mut xs, mut vs) = (narrow(&x), narrow(&v));
+            let mut sc = if rows == 0 {
+                FusedScratch::<f32>::default()
+            } else {
+                FusedScratch::with_band_rows(rows)
+            };
+            let rep =
+                net.fused_symplectic_step_f32(&mut xs, &mut vs, &w32, &terms, ball, dt, &mut sc);
+            assert!(rep.finite);
+            assert_eq!(rep.contacts, rep64.contacts);
+            // Tearing is decided in f64 from the same (f32) positions: the same springs.
+            assert_eq!(rep.over_limit, rep64.over_limit, "{mode:?} {rows}");
+            assert!(!rep.over_limit.is_empty());
+            let (xw, vw) = (widen(&xs), widen(&vs));
+            for a in 0..3 {
+                for p in 0..n {
+                    // v: an f32 force (≤ 32 u of its terms' size, ~ k (l + L) ≤ 70 · 5 per
+                    // spring, 12 springs) times dt w, plus the rounding of v itself; x: one
+                    // more rounding of x + dt v.
+                    let dv = (vw[a][p] - v64[a][p]).abs();
+                    let fscale = 12.0 * 70.0 * 5.0;
+                    assert!(
+                        dv <= 32.0 * U32 * fscale * dt * w[p] + 2.0 * U32 * v64[a][p].abs(),
+                        "{mode:?} v[{a}][{p}]: {dv:e}"
+                    );
+                    let dx = (xw[a][p] - x64[a][p]).abs();
+                    assert!(
+                        dx <= dt * dv + 2.0 * U32 * x64[a][p].abs(),
+                        "{mode:?} x[{a}][{p}]: {dx:e}"
+                    );
+                }
+            }
+            let bits: Vec<u32> = xs
+                .iter()
+                .chain(&vs)
+                .flat_map(|a| a.iter().map(|x| x.to_bits()))
+                .collect();
+            let sums: Vec<u64> = [rep.v2, rep.sx[0], rep.sx[1], rep.sx[2]]
+                .iter()
+                .chain(&rep.ball_force)
+                .map(|s| s.to_bits())
+                .collect();
+            results.push((bits, sums));
+        }
+        for r in &results[1..] {
+            assert!(
+                *r == results[0],
+                "{mode:?}: the band height changed the f32 result"
+            );
+        }
+    }
+}
