@@ -81,6 +81,22 @@ fn an_edit_of_the_state_between_steps_is_stepped() {
     // dt · 30 less what the springs' damping takes back within the step.
     assert!(d64 > 0.01 && d64 < 0.03, "{d64}");
     assert!((d32 - d64).abs() < 1e-5, "{d32} against {d64}");
+    // A pin (velocity and inverse mass to 0) holds in f32, and an unpin lets go again.
+    let mut sim = GoalSim::new(&seed_with(&["sim.precision=f32"])).unwrap();
+    for _ in 0..350 {
+        sim.step().unwrap();
+    }
+    let p = 10 * 20 + 10;
+    assert!(sim.state().v[2][p].abs() > 1.0, "the middle moves");
+    sim.pin([10, 10]).unwrap();
+    let at = sim.state().x.get(p);
+    for _ in 0..20 {
+        sim.step().unwrap();
+        assert_eq!(sim.state().x.get(p), at);
+    }
+    sim.unpin([10, 10]).unwrap();
+    sim.step().unwrap();
+    assert_ne!(sim.state().x.get(p), at);
 }
 
 #[test]

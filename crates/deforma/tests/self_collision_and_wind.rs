@@ -140,14 +140,15 @@ fn without_self_collision_the_drape_passes_through_itself() {
 /// A 16 × 12 net, its upper half (rows 6..12) folded over the lower half 8 above it and
 /// the two halves thrown at each other at 300 units/s each. Returns, for each step, the closest non-neighbours at its end
 /// and the mean height of the folded particles over the ones under them (those at least three
-/// rows apart, not joined by a spring), and the thickness.
-fn folded(self_collision: bool) -> (Vec<f64>, Vec<f64>, f64) {
+/// rows apart, not joined by a spring), and the thickness. `precision`: `sim.precision`.
+fn folded(self_collision: bool, precision: &str) -> (Vec<f64>, Vec<f64>, f64) {
     let text = format!(
         r#"
         gravity = [0.0, 0.0, 0.0]
         [sim]
         dt = 0.0005
         duration = 0.1
+        precision = "{precision}"
         [net]
         nodes = [16, 12]
         spacing = [10.0, 10.0]
@@ -196,16 +197,20 @@ fn folded(self_collision: bool) -> (Vec<f64>, Vec<f64>, f64) {
 
 #[test]
 fn a_folded_net_stays_apart_with_self_collision_and_passes_through_without() {
-    let (closest, height, t) = folded(true);
-    for (s, d) in closest.iter().enumerate() {
-        assert!(*d >= 0.99 * t, "step {s}: {d} < 0.99 x {t}");
+    // In f32 too (`sim.precision`): the projection moves the f64 state, which the f32 sweep
+    // must take afresh.
+    for precision in ["f64", "f32"] {
+        let (closest, height, t) = folded(true, precision);
+        for (s, d) in closest.iter().enumerate() {
+            assert!(*d >= 0.99 * t, "{precision} step {s}: {d} < 0.99 x {t}");
+        }
+        assert!(closest.iter().any(|&d| d < 1.01 * t), "the layers met");
+        assert!(
+            height.iter().all(|&h| h > 0.99 * t),
+            "{precision}: the folded half stays on top"
+        );
     }
-    assert!(closest.iter().any(|&d| d < 1.01 * t), "the layers met");
-    assert!(
-        height.iter().all(|&h| h > 0.99 * t),
-        "the folded half stays on top"
-    );
-    let (closest, height, t) = folded(false);
+    let (closest, height, t) = folded(false, "f64");
     assert!(closest.iter().any(|&d| d < 0.99 * t));
     let lowest = height.iter().fold(f64::INFINITY, |a, &b| a.min(b));
     assert!(lowest < -t, "the folded half went through: lowest {lowest}");

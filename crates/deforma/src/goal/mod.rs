@@ -324,8 +324,10 @@ impl GoalSim {
     /// in the middle of a run. The energy bound of [`GoalSim::step`] counts from the kinetic
     /// and elastic energy of the state at the last rebase and the work gravity did since.
     pub fn rebase(&mut self) {
-        // The state may have been edited since the last sweep: measure it afresh.
+        // The state may have been edited since the last sweep: measure it afresh (and the f32
+        // sweep takes it afresh from the f64 state).
         self.fused_sums = None;
+        self.state_edited();
         self.update_degrees();
         let n = self.net.len();
         for a in 0..3 {
@@ -460,6 +462,7 @@ impl GoalSim {
                     )));
                 }
                 self.fused_sums = None;
+                self.state_edited();
                 self.impulses += self.forces.contact.sweep(
                     self.ball.radius,
                     &self.x_prev,
@@ -497,6 +500,9 @@ impl GoalSim {
     /// of the sub-step (the positions the forces came from) are marked for stage 4.
     fn integrate(&mut self, h: f64) {
         self.known_finite = false;
+        if !self.fused_path() {
+            self.state_edited();
+        }
         self.fused_sums = None;
         if self.integrator == Integrator::ImplicitEuler {
             self.pending_tear = self.net.over_limit(&self.state.x);
@@ -602,6 +608,14 @@ impl GoalSim {
                 .all(|a| a[n].is_finite());
     }
 
+    /// The net's f64 state or its inverse masses were changed other than by the f32 sweep (an
+    /// edit, a pin, a projection, another path): the f32 sweep must take them afresh.
+    fn state_edited(&mut self) {
+        if let Some(single) = &mut self.single {
+            single.fresh = false;
+        }
+    }
+
     /// Whether stage 2 takes the fused sweep (which calls the list's `prepare` itself).
     fn fused_path(&self) -> bool {
         self.integrator == Integrator::SymplecticEuler
@@ -639,6 +653,7 @@ impl GoalSim {
         }
         if let Some(c) = self.forces.self_collision_mut() {
             self.self_contacts += c.project(&mut self.state.x, &mut self.state.v, &self.inv_mass);
+            self.state_edited();
             // The state moved after the sweep measured it.
             self.fused_sums = None;
             self.known_finite = false;
@@ -667,13 +682,18 @@ impl GoalSim {
 }
 
 /// The f32 sweep's copy of the net's particles (`sim.precision = "f32"`). The f64 state stays
-/// the one every reader, setter and front end sees; each sub-step rounds the net's part of it
-/// to f32 here, sweeps in f32 and writes the result back (exactly: an f32 is an f64), so
-/// between steps the f64 state holds f32 values and the run is the f32 sweep's. The
-/// conversions cost two passes over the net (small beside a step's springs at the report's
-/// sizes; see the README's "Precision" section for what they cost at a million particles).
+/// the one every reader, setter and front end sees; each sub-step sweeps the f32 copy and
+/// writes the result back into the f64 state (exactly: an f32 is an f64), so between steps the
+/// f64 state holds f32 values and the run is the f32 sweep's. The copy is taken afresh from
+/// the f64 state (rounded) whenever anything else changed that (`fresh` false: set by
+/// [`GoalSim::rebase`], which every setter and edit calls, by self-collision's projection and
+/// by any other stepping path); otherwise it is the state already. The write-back costs a
+/// pass over the net (see the README's "Precision" section for what it costs at a million
+/// particles).
 #[derive(Debug, Clone, Default)]
 struct Single {
+    /// Whether `x`, `v` and `inv_mass` are the f64 state's (what the last sweep wrote back).
+    fresh: bool,
     x: Vec3s<f32>,
     v: Vec3s<f32>,
     inv_mass: Vec<f32>,
@@ -683,6 +703,7 @@ struct Single {
 impl Single {
     fn new(n: usize) -> Single {
         Single {
+            fresh: false,
             x: Vec3s::zeroed(n),
             v: Vec3s::zeroed(n),
             inv_mass: vec![0.0; n],
@@ -702,13 +723,15 @@ impl Single {
         h: f64,
     ) -> crate::net::FusedReport {
         let n = self.inv_mass.len();
-        for (d, &s) in self.inv_mass.iter_mut().zip(&inv_mass[..n]) {
-            *d = s as f32;
-        }
-        for (dst, src) in [(&mut self.x, &state.x), (&mut self.v, &state.v)] {
-            for (d, s) in dst.iter_mut().zip(src.iter()) {
-                for (d, &s) in d.iter_mut().zip(&s[..n]) {
-                    *d = s as f32;
+        if !self.fresh {
+            for (d, &s) in self.inv_mass.iter_mut().zip(&inv_mass[..n]) {
+                *d = s as f32;
+            }
+            for (dst, src) in [(&mut self.x, &state.x), (&mut self.v, &state.v)] {
+                for (d, s) in dst.iter_mut().zip(src.iter()) {
+                    for (d, &s) in d.iter_mut().zip(&s[..n]) {
+                        *d = s as f32;
+                    }
                 }
             }
         }
@@ -728,6 +751,7 @@ impl Single {
                 }
             }
         }
+        self.fresh = true;
         rep
     }
 }
