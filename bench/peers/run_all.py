@@ -28,6 +28,9 @@ PEERS = {
     # problem through --set; it plucks the net (small z velocities) at the start and reports no
     # positions, so it has no check figures. Not a peer: a second way to time deforma.
     "deforma-bench": (None, [], None),
+    # deforma itself with sim.precision = "f32" (the peer_net example with --f32), for the
+    # comparison with the f32 peers in the same precision.
+    "deforma-f32": ("@deforma", ["--f32"], None),
     "numpy": ("numpy_net.py", [], None),
     "taichi": ("taichi_net.py", [], None),
     "taichi-f32": ("taichi_net.py", ["--f32"], None),
@@ -184,6 +187,12 @@ def main():
             row = [run_one("deforma", ["bash", "-c", cmd], a.timeout)]
             for name in peers:
                 script, extra, max_n = PEERS[name]
+                if script == "@deforma":
+                    if a.deforma_cmd is None:
+                        row.append(run_one(name, ["bash", "-c", cmd + " " + " ".join(extra)], a.timeout))
+                    else:
+                        row.append({"peer": name, "skipped": "needs the default deforma command (no --deforma-cmd)"})
+                    continue
                 if script is None:
                     if os.path.exists(cli):
                         row.append(run_cli_bench(cli, n, a.steps, a.repeats, a.timeout))

@@ -20,10 +20,12 @@ struct Args {
     steps: Option<u64>,
     warmup: u64,
     repeats: usize,
+    /// `sim.precision = "f32"` (`--f32`).
+    f32: bool,
 }
 
 const USAGE: &str =
-    "usage: peer_net [--n N (>= 3)] [--steps S (>= 1)] [--warmup W (>= 0)] [--repeats R (>= 1)]";
+    "usage: peer_net [--n N (>= 3)] [--steps S (>= 1)] [--warmup W (>= 0)] [--repeats R (>= 1)] [--f32]";
 
 fn usage(msg: &str) -> ! {
     eprintln!("peer_net: {msg}");
@@ -37,9 +39,14 @@ fn parse_args() -> Args {
         steps: None,
         warmup: 100,
         repeats: 3,
+        f32: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
+        if flag == "--f32" {
+            a.f32 = true;
+            continue;
+        }
         let mut value = |what: &str| -> u64 {
             let v = it
                 .next()
@@ -107,7 +114,7 @@ fn cpu_seconds() -> Option<f64> {
 fn main() {
     let args = parse_args();
     let n = args.n;
-    let overrides: Vec<String> = [
+    let mut overrides: Vec<String> = [
         format!("net.nodes=[{n}, {n}]"),
         "net.layout=\"structural-shear-bend\"".into(),
         "net.pinned=\"top\"".into(),
@@ -125,6 +132,8 @@ fn main() {
         "ball.velocity=[0.0, 0.0, 0.0]".into(),
     ]
     .into();
+    let precision = if args.f32 { "f32" } else { "f64" };
+    overrides.push(format!("sim.precision=\"{precision}\""));
     let text = Scene::builtin_text("goal").unwrap_or_else(|e| {
         eprintln!("peer_net: {e}");
         std::process::exit(1)
@@ -192,12 +201,13 @@ fn main() {
     let (lowest, _, _, moved) = figures(&sim, top_y);
     let rest_lowest = sim.rest()[1][0];
     let ok = moved == 0.0 && lowest < rest_lowest && lowest.is_finite();
+    let peer = if args.f32 { "deforma-f32" } else { "deforma" };
     println!(
-        "{{\"peer\": \"deforma\", \"n\": {n}, \"springs\": {springs}, \"steps\": {steps}, \"seconds\": {seconds:.6}, \
-         \"spring_updates_per_s\": {:.6e}, \"threads\": {}, \"version\": \"{}\", \"precision\": \"f64\", \
+        "{{\"peer\": \"{peer}\", \"n\": {n}, \"springs\": {springs}, \"steps\": {steps}, \"seconds\": {seconds:.6}, \
+         \"spring_updates_per_s\": {:.6e}, \"threads\": {}, \"version\": \"{}\", \"precision\": \"{precision}\", \
          \"repeats\": [{}], \"min_seconds\": {min_seconds:.6}, \"cpu_seconds\": {cpu}, \"warmup\": {}, \"check\": {{\"lowest_y\": {check_lowest:.12}, \"mean_y\": {check_mean:.12}, \
          \"row_below_top_y\": {check_row:.12}}}, \"final_lowest_y\": {lowest:.9}, \"pinned_moved\": {moved:e}, \
-         \"physics_ok\": {ok}, \"model\": \"deforma GoalSim::step (gather kernel, rayon)\"}}",
+         \"physics_ok\": {ok}, \"model\": \"deforma GoalSim::step (the fused sweep, rayon)\"}}",
         springs as f64 * steps as f64 / seconds,
         rayon::current_num_threads(),
         env!("CARGO_PKG_VERSION"),

@@ -53,7 +53,7 @@ fn goal_text(out: &mut String, scene: &Scene, sim: &GoalSim, s: &GoalSummary) {
     let b = &s.ball;
     let _ = writeln!(
         out,
-        "{}: {} net {}x{} ({} particles, {} springs), {} steps of {} s = {:.3} s, {}",
+        "{}: {} net {}x{} ({} particles, {} springs), {} steps of {} s = {:.3} s, {}{}",
         deforma::error::printable(&s.scene),
         n.layout,
         sim.net().nx,
@@ -63,7 +63,11 @@ fn goal_text(out: &mut String, scene: &Scene, sim: &GoalSim, s: &GoalSummary) {
         s.steps,
         deforma::scene::num(scene.sim.dt),
         s.time,
-        sim.integrator().name()
+        sim.integrator().name(),
+        match sim.precision() {
+            deforma::scene::Precision::F64 => "",
+            deforma::scene::Precision::F32 => " in f32",
+        }
     );
     let contact = match b.first_contact_time {
         Some(t) => format!(

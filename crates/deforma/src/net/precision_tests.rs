@@ -275,3 +275,52 @@ fn the_f32_step_is_the_f64_step_to_f32_rounding_and_the_same_bits_for_any_cut() 
         }
     }
 }
+
+/// The kernel's pre-check over `lengths` (springs along x from the origin) in `R`.
+fn flagged<R: Real>(law: SpringLaw, rest: f64, limit: f64, lengths: &[f64]) -> bool {
+    let n = lengths.len();
+    let q: Vec<R> = lengths.iter().map(|&l| R::of(l)).collect();
+    let z = vec![R::ZERO; n];
+    let mask = vec![R::ONE; n];
+    let row = SpringRow {
+        xp: [&z[..], &z[..], &z[..]],
+        xq: [&q[..], &z[..], &z[..]],
+        vp: [&z[..], &z[..], &z[..]],
+        vq: [&z[..], &z[..], &z[..]],
+        mask: &mask,
+        law,
+        rest,
+        limit,
+    };
+    let mut f: [Vec<R>; 3] = std::array::from_fn(|_| vec![R::ZERO; n]);
+    let [a, b, c] = &mut f;
+    let sink = crate::net::kernel::Put([&mut a[..], &mut b[..], &mut c[..]]);
+    spring_row::<R, true, false, _>(&row, sink)
+}
+
+#[test]
+fn the_pre_check_flags_only_springs_near_the_limit_in_either_precision() {
+    // The pre-check exists so that a net under its break force takes no exact test: springs
+    // clearly under the limit (and at rest, or compressed) are not flagged, one over it is.
+    // The limit length here is 1.3 + 40 / 500 = 1.38.
+    let law = SpringLaw {
+        stiffness: 500.0,
+        damping: 0.0,
+        mode: DampingMode::Relative,
+    };
+    let (rest, limit) = (1.3, 40.0);
+    let lim = rest + limit / law.stiffness;
+    let under: Vec<f64> = (0..64)
+        .map(|t| 0.5 + (lim * (1.0 - 1e-4) - 0.5) * t as f64 / 63.0)
+        .collect();
+    assert!(!flagged::<f64>(law, rest, limit, &under));
+    assert!(!flagged::<f32>(law, rest, limit, &under));
+    let mut over = under.clone();
+    over[37] = lim * (1.0 + 1e-6);
+    assert!(flagged::<f64>(law, rest, limit, &over));
+    assert!(flagged::<f32>(law, rest, limit, &over));
+    // An infinite break force flags nothing, however long the spring.
+    let long = vec![1e30; 8];
+    assert!(!flagged::<f64>(law, rest, f64::INFINITY, &long));
+    assert!(!flagged::<f32>(law, rest, f64::INFINITY, &long));
+}
