@@ -116,3 +116,21 @@ def test_springs_and_which_are_whole():
     sim.run()
     broken = sim.summary()["net"]["broken"]
     assert broken > 0 and (~sim.spring_alive).sum() == broken
+
+
+def test_an_f32_run_shows_f32_values_and_takes_set_state():
+    # sim.precision = "f32": the views stay float64 arrays of the live state, which holds
+    # values an f32 represents exactly; set_state between steps is what the f32 sweep steps.
+    sim = goal(**{"sim.precision": "f32"})
+    sim.step(300)
+    x = sim.positions
+    assert x.dtype == np.float64
+    assert np.array_equal(x, x.astype(np.float32).astype(np.float64))
+    assert np.abs(sim.velocities).max() > 1.0
+    moved = x.copy()
+    moved[210, 2] += 7.0
+    sim.set_state(positions=moved)
+    sim.step(1)
+    assert abs(sim.positions[210, 2] - moved[210, 2]) < 1.0
+    with pytest.raises(deforma.SceneError, match="sim.precision"):
+        deforma.Scene("goal", set={"sim.precision": "f32", "sim.integrator": "rk4"})

@@ -81,8 +81,9 @@ fn a_wide_short_net_splits_and_agrees_across_threads() {
 
 #[test]
 fn f32_is_bit_identical_across_threads_and_runs() {
-    // sim.precision = "f32": the same sweep in f32, banded and parallel above the threshold,
-    // with tearing (a low break force) and axial damping on the small net's flat sweep.
+    // sim.precision = "f32": the same sweep in f32, banded and parallel above the threshold
+    // (a low break force: the hit tears), and on the report's small net (the flat sweep, one
+    // thread whatever the pool: the check is that the pool changes nothing) with axial damping.
     let big = [
         "sim.precision=f32",
         "net.nodes=[120,120]",

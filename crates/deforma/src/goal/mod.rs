@@ -686,8 +686,9 @@ impl GoalSim {
 /// writes the result back into the f64 state (exactly: an f32 is an f64), so between steps the
 /// f64 state holds f32 values and the run is the f32 sweep's. The copy is taken afresh from
 /// the f64 state (rounded) whenever anything else changed that (`fresh` false: set by
-/// [`GoalSim::rebase`], which every setter and edit calls, by self-collision's projection and
-/// by any other stepping path); otherwise it is the state already. The write-back costs a
+/// [`GoalSim::rebase`], which every change of positions, velocities, inverse masses or pins
+/// calls, by self-collision's projection and by any other stepping path); otherwise it is the
+/// state already. The write-back costs a
 /// pass over the net (see the README's "Precision" section for what it costs at a million
 /// particles).
 #[derive(Debug, Clone, Default)]

@@ -239,11 +239,11 @@ fn the_f32_step_is_the_f64_step_to_f32_rounding_and_the_same_bits_for_any_cut() 
             let (xw, vw) = (widen(&xs), widen(&vs));
             for a in 0..3 {
                 for p in 0..n {
-                    // v: an f32 force (≤ 32 u of its terms' size, ~ k (l + L) ≤ 70 · 5 per
-                    // spring, 12 springs) times dt w, plus the rounding of v itself; x: one
-                    // more rounding of x + dt v.
+                    // v: an f32 force (≤ 32 u of its terms' size, k (l + L) ≤ 100 · 5 per
+                    // spring with the default k = 100, 12 springs) times dt w, plus the rounding
+                    // of v itself; x: one more rounding of x + dt v.
                     let dv = (vw[a][p] - v64[a][p]).abs();
-                    let fscale = 12.0 * 70.0 * 5.0;
+                    let fscale = 12.0 * 100.0 * 5.0;
                     assert!(
                         dv <= 32.0 * U32 * fscale * dt * w[p] + 2.0 * U32 * v64[a][p].abs(),
                         "{mode:?} v[{a}][{p}]: {dv:e}"
@@ -319,8 +319,12 @@ fn the_pre_check_flags_only_springs_near_the_limit_in_either_precision() {
     over[37] = lim * (1.0 + 1e-6);
     assert!(flagged::<f64>(law, rest, limit, &over));
     assert!(flagged::<f32>(law, rest, limit, &over));
-    // An infinite break force flags nothing, however long the spring.
+    // An infinite break force flags nothing, however long the spring; a finite one past f32's
+    // range (l² of the limit 1e46) still flags a spring longer than it (l² infinite in f32).
     let long = vec![1e30; 8];
     assert!(!flagged::<f64>(law, rest, f64::INFINITY, &long));
     assert!(!flagged::<f32>(law, rest, f64::INFINITY, &long));
+    let past = vec![2e23; 8];
+    assert!(flagged::<f64>(law, rest, 1e25, &past));
+    assert!(flagged::<f32>(law, rest, 1e25, &past));
 }

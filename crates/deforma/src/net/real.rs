@@ -47,7 +47,8 @@ pub trait Real:
     /// ([`super::spring::SpringLaw::tear_length2`]): loose enough that the rounding of an l²
     /// computed in this type never hides a spring over the limit (the caller then measures
     /// each flagged spring in f64). `f64`: `lim2` itself; `f32`: `lim2 (1 − 1e-5)`, against an
-    /// error of at most a few units of 6e-8 in l².
+    /// error of at most a few units of 6e-8 in l², and at most `f32::MAX` where `lim2` is finite
+    /// (an l² past f32's range is then infinite, and flagged).
     fn tear_bound(lim2: f64) -> Self;
 
     /// The force list's row pass ([`ForceTerm::add_row`], which reads and writes f64) on a
@@ -152,7 +153,14 @@ impl Real for f32 {
     }
     #[inline(always)]
     fn tear_bound(lim2: f64) -> f32 {
-        (lim2 * (1.0 - 1e-5)) as f32
+        // A finite bound past f32's range stays finite (f32::MAX), so an l² that overflows
+        // to infinity is flagged; only an infinite limit flags nothing.
+        let b = (lim2 * (1.0 - 1e-5)) as f32;
+        if lim2.is_finite() {
+            b.min(f32::MAX)
+        } else {
+            b
+        }
     }
     #[inline(always)]
     fn add_row<T: ForceTerm>(
