@@ -736,6 +736,7 @@ impl Single {
                 }
             }
         }
+        // The new state is written back into the f64 one by the sweep, row by row.
         let rep = net.fused_symplectic_step_f32(
             &mut self.x,
             &mut self.v,
@@ -744,14 +745,8 @@ impl Single {
             ball,
             h,
             &mut self.scratch,
+            Some((&mut state.x, &mut state.v)),
         );
-        for (dst, src) in [(&mut state.x, &self.x), (&mut state.v, &self.v)] {
-            for (d, s) in dst.iter_mut().zip(src.iter()) {
-                for (d, &s) in d[..n].iter_mut().zip(s) {
-                    *d = f64::from(s);
-                }
-            }
-        }
         self.fresh = true;
         rep
     }

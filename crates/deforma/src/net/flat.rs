@@ -26,7 +26,7 @@
 use super::kernel::{spring_row, Put, SpringRow};
 use super::real::{Real, RowBuf};
 use super::sweep::{FusedReport, Up};
-use super::update::{row_sums as sums_of, update};
+use super::update::{row_sums as sums_of, update, WriteBack};
 use super::{DampingMode, Net};
 use crate::term::ForceTerm;
 use crate::Vec3s;
@@ -138,6 +138,7 @@ impl Net {
         ups: &[Up],
         flat: &mut FlatScratch<R>,
         row_sums: &mut [[f64; 7]],
+        back: WriteBack,
     ) -> FusedReport {
         let (nx, ny) = (self.nx, self.ny);
         let n = nx * ny;
@@ -276,6 +277,7 @@ impl Net {
             &inv_mass[..n],
             terms.acceleration().map(R::of),
             R::of(dt),
+            back,
         );
         let mut finite = true;
         for (r, sum) in row_sums.iter_mut().enumerate() {

@@ -21,7 +21,7 @@ use rayon::prelude::*;
 use super::kernel::{spring_row, Both, Sink, SpringRow, Src, Tgt};
 use super::real::{Real, RowBuf};
 use super::sweep::{FusedReport, Up};
-use super::update::update_row;
+use super::update::{update_row, WriteBack};
 use super::Net;
 use crate::net::DampingMode;
 use crate::term::ForceTerm;
@@ -32,7 +32,7 @@ type BandJob<'a, R> = (
     usize,
     (
         ((&'a mut Band<R>, &'a [Vec<R>; 6]), &'a mut [[f64; 7]]),
-        [&'a mut [R]; 6],
+        ([&'a mut [R]; 6], WriteBack<'a>),
     ),
 );
 
@@ -165,13 +165,15 @@ impl Net {
         dt: f64,
         scratch: &mut FusedScratch,
     ) -> FusedReport {
-        self.fused_step(x, v, inv_mass, terms, ball, dt, scratch)
+        self.fused_step(x, v, inv_mass, terms, ball, dt, scratch, None)
     }
 
     /// [`Net::fused_symplectic_step`] in f32 (`sim.precision = "f32"`): the state, the
     /// inverse masses, the springs' forces and the update in f32, the force list's terms in
     /// f64 from the f32 state (rounded once as they are added), the tension check and the
-    /// report's sums in f64. Bit-identical at any thread count, as in f64.
+    /// report's sums in f64. Bit-identical at any thread count, as in f64. With `back` (the
+    /// f64 state: particles `0..len()` are written, the rest left alone), the new state is
+    /// also written there, exactly, from each row while it is in cache.
     #[allow(clippy::too_many_arguments)]
     pub fn fused_symplectic_step_f32<T: ForceTerm + Sync>(
         &self,
@@ -182,8 +184,9 @@ impl Net {
         ball: [f64; 3],
         dt: f64,
         scratch: &mut FusedScratch<f32>,
+        back: Option<(&mut Vec3s, &mut Vec3s)>,
     ) -> FusedReport {
-        self.fused_step(x, v, inv_mass, terms, ball, dt, scratch)
+        self.fused_step(x, v, inv_mass, terms, ball, dt, scratch, back)
     }
 
     /// The fused step in the float type `R`.
@@ -197,10 +200,18 @@ impl Net {
         ball: [f64; 3],
         dt: f64,
         scratch: &mut FusedScratch<R>,
+        back: Option<(&mut Vec3s, &mut Vec3s)>,
     ) -> FusedReport {
         let gravity = terms.acceleration().map(R::of);
         let dt_r = R::of(dt);
         let (nx, ny) = (self.nx, self.ny);
+        let n = nx * ny;
+        // The write-back's six arrays, the net's particles only.
+        let back: WriteBack = back.map(|(bx, bv)| {
+            let [a, b, c] = bx.split_mut();
+            let [d, e, f] = bv.split_mut();
+            [a, b, c, d, e, f].map(|s| &mut s[..n])
+        });
         // From the net every step (a few families): a scratch may serve another net next.
         self.up_families(&mut scratch.ups);
         #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
@@ -218,13 +229,14 @@ impl Net {
                 &scratch.ups,
                 &mut scratch.flat,
                 &mut scratch.row_sums,
+                back,
             );
         }
         scratch.fit(nx, ny, rayon::current_num_threads());
         let band_rows = scratch.band_rows;
         let ups = std::mem::take(&mut scratch.ups);
         let chunk = band_rows * nx;
-        let n = nx * ny;
+        let bands = scratch.bands.len();
         let parallel = n >= super::PARALLEL_THRESHOLD;
         // Phase 1: copies of the rows each band reads but does not own, before any writes.
         if scratch.bands.len() > 1 {
@@ -258,12 +270,13 @@ impl Net {
         // Phase 2: the sweep, each band writing only its own rows.
         let [x0, x1, x2] = x.split_mut();
         let [v0, v1, v2] = v.split_mut();
-        let work = |(b, (((band, ghost), sums), own)): BandJob<R>| {
+        let work = |(b, (((band, ghost), sums), (own, back))): BandJob<R>| {
             let b0 = b * band_rows;
             let b1 = (b0 + band_rows).min(ny);
             let mut own = own;
+            let rows = (b0, b1);
             self.sweep_band(
-                band, ghost, sums, &ups, b0, b1, &mut own, inv_mass, gravity, terms, ball, dt_r,
+                band, ghost, sums, &ups, rows, &mut own, back, inv_mass, gravity, terms, ball, dt_r,
             );
         };
         if parallel {
@@ -283,9 +296,25 @@ impl Net {
                                 .par_chunks_mut(chunk)
                                 .zip(v1[..n].par_chunks_mut(chunk)),
                         )
-                        .zip(v2[..n].par_chunks_mut(chunk)),
+                        .zip(v2[..n].par_chunks_mut(chunk))
+                        .zip(match back {
+                            Some([a, b, c, d, e, f]) => rayon::iter::Either::Left(
+                                a.par_chunks_mut(chunk)
+                                    .zip(b.par_chunks_mut(chunk))
+                                    .zip(c.par_chunks_mut(chunk))
+                                    .zip(d.par_chunks_mut(chunk))
+                                    .zip(e.par_chunks_mut(chunk))
+                                    .zip(f.par_chunks_mut(chunk))
+                                    .map(|(((((a, b), c), d), e), f)| Some([a, b, c, d, e, f])),
+                            ),
+                            None => {
+                                rayon::iter::Either::Right((0..bands).into_par_iter().map(|_| None))
+                            }
+                        }),
                 )
-                .map(|((b, band), ((((a, bb), c), (d, e)), f))| (b, (band, [a, bb, c, d, e, f])))
+                .map(|((b, band), (((((a, bb), c), (d, e)), f), back))| {
+                    (b, (band, ([a, bb, c, d, e, f], back)))
+                })
                 .for_each(work);
         } else {
             scratch
@@ -300,9 +329,20 @@ impl Net {
                         .zip(x1[..n].chunks_mut(chunk))
                         .zip(x2[..n].chunks_mut(chunk))
                         .zip(v0[..n].chunks_mut(chunk).zip(v1[..n].chunks_mut(chunk)))
-                        .zip(v2[..n].chunks_mut(chunk)),
+                        .zip(v2[..n].chunks_mut(chunk))
+                        .zip({
+                            let mut chunks = back.map(|arr| arr.map(|s| s.chunks_mut(chunk)));
+                            std::iter::from_fn(move || {
+                                Some(chunks.as_mut().map(|cs| {
+                                    cs.each_mut()
+                                        .map(|c| c.next().expect("a chunk of each array a band"))
+                                }))
+                            })
+                        }),
                 )
-                .map(|((b, band), ((((a, bb), c), (d, e)), f))| (b, (band, [a, bb, c, d, e, f])))
+                .map(|((b, band), (((((a, bb), c), (d, e)), f), back))| {
+                    (b, (band, ([a, bb, c, d, e, f], back)))
+                })
                 .for_each(work);
         }
         scratch.ups = ups;
@@ -325,9 +365,9 @@ impl Net {
         ghost: &[Vec<R>; 6],
         sums: &mut [[f64; 7]],
         ups: &[Up],
-        b0: usize,
-        b1: usize,
+        (b0, b1): (usize, usize),
         own: &mut [&mut [R]; 6],
+        mut back: WriteBack,
         inv_mass: &[R],
         gravity: [R; 3],
         terms: &T,
@@ -360,7 +400,13 @@ impl Net {
             }
             if r >= b0 {
                 let sum = &mut sums[r - b0];
-                self.integrate_row(band, sum, r, b0, own, inv_mass, gravity, terms, ball, dt);
+                let o0 = (r - b0) * self.nx;
+                let row_back = back
+                    .as_mut()
+                    .map(|b| b.each_mut().map(|s| &mut s[o0..o0 + self.nx]));
+                self.integrate_row(
+                    band, sum, r, b0, own, row_back, inv_mass, gravity, terms, ball, dt,
+                );
             }
             let slot = &mut band.acc[r % 3];
             for a in slot.iter_mut() {
@@ -492,6 +538,7 @@ impl Net {
         r: usize,
         b0: usize,
         own: &mut [&mut [R]; 6],
+        back: WriteBack,
         inv_mass: &[R],
         gravity: [R; 3],
         terms: &T,
@@ -545,6 +592,7 @@ impl Net {
             w,
             gravity,
             dt,
+            back,
         );
         band.bad |= !(v2.is_finite() && sx0.is_finite() && sx1.is_finite() && sx2.is_finite());
         *sum = [

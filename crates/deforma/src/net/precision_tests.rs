@@ -43,8 +43,12 @@ fn widen(v: &Vec3s<f32>) -> Vec3s {
 /// A 37 × 29 structural-shear-bend net (the flat sweep's size), displaced and moving, with a
 /// scattered set of springs cut; its state already in f32 (so both precisions start alike).
 fn setup(mode: DampingMode) -> (Net, Vec3s, Vec3s, Vec<f64>, Contact) {
+    setup_nodes(mode, [37, 29])
+}
+
+fn setup_nodes(mode: DampingMode, nodes: [u32; 2]) -> (Net, Vec3s, Vec3s, Vec<f64>, Contact) {
     let cfg = NetConfig {
-        nodes: [37, 29],
+        nodes,
         spacing: [2.0, 1.5],
         layout: Layout::StructuralShearBend,
         pinned: Pinned::Corners,
@@ -229,8 +233,30 @@ fn the_f32_step_is_the_f64_step_to_f32_rounding_and_the_same_bits_for_any_cut() 
             } else {
                 FusedScratch::with_band_rows(rows)
             };
-            let rep =
-                net.fused_symplectic_step_f32(&mut xs, &mut vs, &w32, &terms, ball, dt, &mut sc);
+            // The write-back into an f64 state with one more particle (the ball's slot,
+            // which it must leave alone); every other cut without it.
+            let with_back = rows % 2 == 0;
+            let sentinel = |s: &Vec3s| {
+                Vec3s::from_axes(std::array::from_fn(|a| {
+                    let mut c = s[a].to_vec();
+                    c.push(12345.0);
+                    c
+                }))
+            };
+            let (mut xb, mut vb) = (sentinel(&x), sentinel(&v));
+            let back = with_back.then_some((&mut xb, &mut vb));
+            let rep = net
+                .fused_symplectic_step_f32(&mut xs, &mut vs, &w32, &terms, ball, dt, &mut sc, back);
+            if with_back {
+                let (xw, vw) = (widen(&xs), widen(&vs));
+                for a in 0..3 {
+                    assert_eq!(&xb[a][..n], &xw[a][..], "{rows} rows: written-back x");
+                    assert_eq!(&vb[a][..n], &vw[a][..], "{rows} rows: written-back v");
+                    assert_eq!((xb[a][n], vb[a][n]), (12345.0, 12345.0));
+                }
+            } else {
+                assert_eq!((xb, vb), (sentinel(&x), sentinel(&v)));
+            }
             assert!(rep.finite);
             assert_eq!(rep.contacts, rep64.contacts);
             // Tearing is decided in f64 from the same (f32) positions: the same springs.
@@ -327,4 +353,40 @@ fn the_pre_check_flags_only_springs_near_the_limit_in_either_precision() {
     let past = vec![2e23; 8];
     assert!(flagged::<f64>(law, rest, 1e25, &past));
     assert!(flagged::<f32>(law, rest, 1e25, &past));
+}
+
+#[test]
+fn the_parallel_banded_sweep_writes_the_f32_state_back_exactly() {
+    // 130 × 70: past the flat sweep's size and the parallel threshold, so the bands run on
+    // the pool, each writing its own rows back.
+    let (net, x, v, w, contact) = setup_nodes(DampingMode::Relative, [130, 70]);
+    assert!(net.len() >= crate::par::PARALLEL_THRESHOLD);
+    let n = net.len();
+    let w32: Vec<f32> = w.iter().map(|&m| m as f32).collect();
+    let terms = list(&contact);
+    let pool = |k| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(k)
+            .build()
+            .unwrap()
+    };
+    let run = |with_back: bool| {
+        let (mut xs, mut vs) = (narrow(&x), narrow(&v));
+        let (mut xb, mut vb) = (x.clone(), v.clone());
+        let mut sc = FusedScratch::<f32>::default();
+        let back = with_back.then_some((&mut xb, &mut vb));
+        net.fused_symplectic_step_f32(
+            &mut xs, &mut vs, &w32, &terms, [0.0; 3], 1e-3, &mut sc, back,
+        );
+        (xs, vs, xb, vb)
+    };
+    let (xs, vs, xb, vb) = pool(2).install(|| run(true));
+    let (xw, vw) = (widen(&xs), widen(&vs));
+    for a in 0..3 {
+        assert_eq!(&xb[a][..n], &xw[a][..], "x axis {a}");
+        assert_eq!(&vb[a][..n], &vw[a][..], "v axis {a}");
+    }
+    // And the write-back changes nothing of the f32 step itself.
+    let (xs2, vs2, ..) = pool(2).install(|| run(false));
+    assert_eq!((xs, vs), (xs2, vs2));
 }

@@ -5,9 +5,15 @@
 
 use super::real::Real;
 
+/// Where the update also writes the new state in f64 (x0, x1, x2, v0, v1, v2 of the same
+/// particles): the f32 sweep's write-back into the f64 state, from the row while it is in
+/// cache; `None` in f64 (and wherever nothing is to be written back).
+pub(super) type WriteBack<'a> = Option<[&'a mut [f64]; 6]>;
+
 /// Gravity and the symplectic-Euler update of one row in place (see [`update`]), and the row's
 /// sums ([`row_sums`]) while it is in cache.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub(super) fn update_row<R: Real>(
     f: [&[R]; 3],
     h: [&mut [R]; 3],
@@ -16,6 +22,7 @@ pub(super) fn update_row<R: Real>(
     w: &[R],
     gravity: [R; 3],
     dt: R,
+    back: WriteBack,
 ) -> [f64; 4] {
     let [x0, x1, x2] = x;
     let [v0, v1, v2] = v;
@@ -27,6 +34,7 @@ pub(super) fn update_row<R: Real>(
         w,
         gravity,
         dt,
+        back,
     );
     row_sums([x0, x1, x2], [v0, v1, v2])
 }
@@ -34,6 +42,8 @@ pub(super) fn update_row<R: Real>(
 /// Gravity and the symplectic-Euler update of particles in place: v ← v + dt ((f + h) w + g)
 /// (g only where w > 0), x ← x + dt v; `h` (the far ends' forces of in-row springs) is zeroed
 /// for the next step. Each particle on its own: any span of particles gives the same bits.
+/// With `back`, the new x and v are also written there in f64 (exactly).
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub(super) fn update<R: Real>(
     f: [&[R]; 3],
@@ -43,6 +53,7 @@ pub(super) fn update<R: Real>(
     w: &[R],
     gravity: [R; 3],
     dt: R,
+    mut back: WriteBack,
 ) {
     let n = w.len();
     for (a, ((h, xs), vs)) in h.into_iter().zip(x).zip(v).enumerate() {
@@ -57,6 +68,15 @@ pub(super) fn update<R: Real>(
         }
         for (x, &v) in xs.iter_mut().zip(vs.iter()) {
             *x += dt * v;
+        }
+        if let Some(back) = &mut back {
+            let (bx, bv) = back.split_at_mut(3);
+            for (d, &s) in bx[a][..n].iter_mut().zip(xs.iter()) {
+                *d = s.wide();
+            }
+            for (d, &s) in bv[a][..n].iter_mut().zip(vs.iter()) {
+                *d = s.wide();
+            }
         }
     }
 }
