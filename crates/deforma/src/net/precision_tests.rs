@@ -304,10 +304,24 @@ fn the_f32_step_is_the_f64_step_to_f32_rounding_and_the_same_bits_for_any_cut() 
 
 /// The kernel's pre-check over `lengths` (springs along x from the origin) in `R`.
 fn flagged<R: Real>(law: SpringLaw, rest: f64, limit: f64, lengths: &[f64]) -> bool {
+    flagged_alive::<R>(law, rest, limit, lengths, &vec![true; lengths.len()])
+}
+
+/// The same with some springs broken (`alive` false: mask 0).
+fn flagged_alive<R: Real>(
+    law: SpringLaw,
+    rest: f64,
+    limit: f64,
+    lengths: &[f64],
+    alive: &[bool],
+) -> bool {
     let n = lengths.len();
     let q: Vec<R> = lengths.iter().map(|&l| R::of(l)).collect();
     let z = vec![R::ZERO; n];
-    let mask = vec![R::ONE; n];
+    let mask: Vec<R> = alive
+        .iter()
+        .map(|&a| if a { R::ONE } else { R::ZERO })
+        .collect();
     let row = SpringRow {
         xp: [&z[..], &z[..], &z[..]],
         xq: [&q[..], &z[..], &z[..]],
@@ -345,6 +359,11 @@ fn the_pre_check_flags_only_springs_near_the_limit_in_either_precision() {
     over[37] = lim * (1.0 + 1e-6);
     assert!(flagged::<f64>(law, rest, limit, &over));
     assert!(flagged::<f32>(law, rest, limit, &over));
+    // A broken spring (mask 0) past the limit is not flagged: it can tear no more.
+    let mut alive = vec![true; over.len()];
+    alive[37] = false;
+    assert!(!flagged_alive::<f64>(law, rest, limit, &over, &alive));
+    assert!(!flagged_alive::<f32>(law, rest, limit, &over, &alive));
     // An infinite break force flags nothing, however long the spring; a finite one past f32's
     // range (l² of the limit 1e46) still flags a spring longer than it (l² infinite in f32).
     let long = vec![1e30; 8];

@@ -41,8 +41,6 @@ pub trait Real:
     /// `a * b + c`, fused into one rounding where the CPU has FMA (the build's target
     /// features decide, so a binary gives the same bits at any thread count), two otherwise.
     fn fma(a: Self, b: Self, c: Self) -> Self;
-    /// Whether it is neither infinite nor NaN.
-    fn is_finite(self) -> bool;
     /// The kernel's pre-check bound on l² in this precision, from the exact bound `lim2`
     /// ([`super::spring::SpringLaw::tear_length2`]): loose enough that the rounding of an l²
     /// computed in this type never hides a spring over the limit (the caller then measures
@@ -101,10 +99,6 @@ impl Real for f64 {
         }
     }
     #[inline(always)]
-    fn is_finite(self) -> bool {
-        f64::is_finite(self)
-    }
-    #[inline(always)]
     fn tear_bound(lim2: f64) -> f64 {
         lim2
     }
@@ -146,10 +140,6 @@ impl Real for f32 {
         } else {
             a * b + c
         }
-    }
-    #[inline(always)]
-    fn is_finite(self) -> bool {
-        f32::is_finite(self)
     }
     #[inline(always)]
     fn tear_bound(lim2: f64) -> f32 {
