@@ -682,14 +682,15 @@ impl GoalSim {
 }
 
 /// The f32 sweep's copy of the net's particles (`sim.precision = "f32"`). The f64 state stays
-/// the one every reader, setter and front end sees; each sub-step sweeps the f32 copy and
-/// writes the result back into the f64 state (exactly: an f32 is an f64), so between steps the
+/// the one every reader, setter and front end sees; each sub-step sweeps the f32 copy, whose
+/// update writes each new row back into the f64 state while it is in cache (exactly: an f32
+/// is an f64), so between steps the
 /// f64 state holds f32 values and the run is the f32 sweep's. The copy is taken afresh from
 /// the f64 state (rounded) whenever anything else changed that (`fresh` false: set by
 /// [`GoalSim::rebase`], which every change of positions, velocities, inverse masses or pins
 /// calls, by self-collision's projection and by any other stepping path); otherwise it is the
-/// state already. The write-back costs a
-/// pass over the net (see the README's "Precision" section for what it costs at a million
+/// state already. The write-back still moves the f64 state through memory every sub-step
+/// (see the README's "Precision" and "Speed" sections for what that costs at a million
 /// particles).
 #[derive(Debug, Clone, Default)]
 struct Single {
