@@ -100,7 +100,7 @@ def run_cli_bench(exe, n, steps, repeats, timeout):
         return {"peer": "deforma-bench", "n": n, "springs": c["springs"], "steps": c["steps_per_sample"],
                 "seconds": t * c["steps_per_sample"], "spring_updates_per_s": c["spring_updates_per_s"],
                 "min_seconds": c["min_time_per_step_s"] * c["steps_per_sample"], "threads": r["threads"],
-                "version": f"deforma bench ({r['profile']})", "precision": "f64", "physics_ok": None,
+                "version": f"deforma bench ({r['profile']})", "precision": r.get("precision", "f64"), "physics_ok": None,
                 "model": "deforma bench --set ... (plucked start, no check)", "wall_s": r.get("wall_s")}
     except (KeyError, IndexError, TypeError) as e:
         return {"peer": "deforma-bench", "skipped": f"unexpected deforma bench JSON: {e!r}"}

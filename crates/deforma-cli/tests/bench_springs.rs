@@ -58,6 +58,8 @@ fn bench_counts_springs_by_the_formulas() {
     for key in ["machine_threads", "threads", "profile", "timed"] {
         assert!(v.get(key).is_some(), "{key}");
     }
+    // The timed step's precision (`sim.precision`, f64 unless --set).
+    assert_eq!(v["precision"], "f64");
     assert_eq!(
         v["profile"],
         if cfg!(debug_assertions) {

@@ -160,6 +160,8 @@ pub struct BenchResult {
     pub profile: &'static str,
     /// Integrator of the timed scene.
     pub integrator: String,
+    /// The float type of the timed step (`sim.precision`: `f64` or `f32`).
+    pub precision: &'static str,
     /// Every cell, by size then layout.
     pub cells: Vec<Cell>,
     /// Least-squares exponent p of time per step ∝ springs^p over all cells.
@@ -384,6 +386,7 @@ pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
                 "release"
             },
             integrator: base.sim.integrator.name().to_string(),
+            precision: base.sim.precision.name(),
             growth_exponent: growth(&cells),
             growth_by_layout: layouts
                 .iter()
@@ -428,8 +431,8 @@ fn tables(r: &BenchResult, layouts: &[Layout], sizes: &[(usize, usize)]) -> Stri
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "deforma bench: {} build, {} threads (machine: {}), integrator {}",
-        r.profile, r.threads, r.machine_threads, r.integrator
+        "deforma bench: {} build, {} threads (machine: {}), integrator {}, {}",
+        r.profile, r.threads, r.machine_threads, r.integrator, r.precision
     );
     let _ = writeln!(s, "timed: {}", r.timed);
     let shapes: Vec<String> = sizes
