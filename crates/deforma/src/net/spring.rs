@@ -18,12 +18,6 @@
 use super::real::Real;
 use super::DampingMode;
 
-/// `a * b + c`, fused into one rounding where the CPU has FMA (the build's target features
-/// decide, so a given binary gives the same bits whatever the thread count), two otherwise.
-#[inline(always)]
-pub fn fma(a: f64, b: f64, c: f64) -> f64 {
-    <f64 as Real>::fma(a, b, c)
-}
 
 /// The length of a spring's vector d, as the tear test and the energy measure it.
 #[inline(always)]
