@@ -18,7 +18,6 @@
 use super::real::Real;
 use super::DampingMode;
 
-
 /// The length of a spring's vector d, as the tear test and the energy measure it.
 #[inline(always)]
 #[must_use]
