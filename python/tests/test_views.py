@@ -122,7 +122,7 @@ def test_an_f32_run_shows_f32_values_and_takes_set_state():
     # sim.precision = "f32": the views stay float64 arrays of the live state, which holds
     # values an f32 represents exactly; set_state between steps is what the f32 sweep steps.
     sim = goal(**{"sim.precision": "f32"})
-    sim.step(300)
+    sim.step(400)  # the ball reaches the net at 0.31 s
     x = sim.positions
     assert x.dtype == np.float64
     assert np.array_equal(x, x.astype(np.float32).astype(np.float64))
