@@ -6,19 +6,11 @@
 mod common;
 use common::{run_seed, seed_with};
 use deforma::goal::GoalSim;
-use deforma::scene::{ContactConfig, ContactMode, Integrator, Precision, Scene};
+use deforma::scene::{ContactConfig, ContactMode, Integrator, Layout, Precision, Scene};
 
 #[test]
 fn the_reports_runs_behave_alike_in_f32() {
-    for layout in [
-        "structural",
-        "shear",
-        "bend",
-        "structural-shear",
-        "structural-bend",
-        "shear-bend",
-        "structural-shear-bend",
-    ] {
+    for layout in Layout::ALL.map(Layout::name) {
         let l = format!("net.layout={layout}");
         let a = run_seed(&[&l]);
         let b = run_seed(&[&l, "sim.precision=f32"]);

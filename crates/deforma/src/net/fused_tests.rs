@@ -5,7 +5,7 @@ use super::*;
 use crate::contact::{Contact, ContactConfig};
 use crate::net::{Layout, NetConfig, Pinned};
 
-fn list(contact: &Contact, g: [f64; 3]) -> crate::forces::ForceList {
+pub(super) fn list(contact: &Contact, g: [f64; 3]) -> crate::forces::ForceList {
     crate::forces::ForceList {
         gravity: crate::forces::Gravity { acceleration: g },
         contact: contact.clone(),
@@ -14,9 +14,9 @@ fn list(contact: &Contact, g: [f64; 3]) -> crate::forces::ForceList {
 }
 
 /// A small deterministic generator for test states.
-struct Lcg(u64);
+pub(super) struct Lcg(pub(super) u64);
 impl Lcg {
-    fn next(&mut self) -> f64 {
+    pub(super) fn next(&mut self) -> f64 {
         self.0 = self
             .0
             .wrapping_mul(6364136223846793005)
@@ -25,13 +25,13 @@ impl Lcg {
     }
 }
 
-type Setup = (Net, Vec3s, Vec3s, Vec<f64>, Contact, [f64; 3]);
+pub(super) type Setup = (Net, Vec3s, Vec3s, Vec<f64>, Contact, [f64; 3]);
 
 fn setup(mode: DampingMode, cut: bool) -> Setup {
     setup_net([37, 29], Layout::StructuralShearBend, mode, cut)
 }
 
-fn setup_net(nodes: [u32; 2], layout: Layout, mode: DampingMode, cut: bool) -> Setup {
+pub(super) fn setup_net(nodes: [u32; 2], layout: Layout, mode: DampingMode, cut: bool) -> Setup {
     let cfg = NetConfig {
         nodes,
         spacing: [2.0, 1.5],

@@ -3,23 +3,12 @@
 //! every band cut and the flat sweep to the same bits, and the tension pre-check that never
 //! hides a spring over the limit.
 
+use super::tests::{list, setup_net, Lcg};
 use super::*;
-use crate::contact::{Contact, ContactConfig};
+use crate::contact::Contact;
 use crate::net::kernel::{spring_row, SpringRow};
 use crate::net::spring::SpringLaw;
-use crate::net::{Layout, NetConfig, Pinned};
-
-/// A small deterministic generator (uniform in −1..1).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-}
+use crate::net::Layout;
 
 /// f32's unit roundoff, 2⁻²⁴.
 const U32: f64 = 5.960464477539063e-8;
@@ -40,58 +29,21 @@ fn widen(v: &Vec3s<f32>) -> Vec3s {
     }))
 }
 
-/// A 37 × 29 structural-shear-bend net (the flat sweep's size), displaced and moving, with a
-/// scattered set of springs cut; its state already in f32 (so both precisions start alike).
+/// The fused tests' 37 × 29 structural-shear-bend net (the flat sweep's size), displaced and
+/// moving, with a scattered set of springs cut; its state rounded to f32 (so both precisions
+/// start alike).
 fn setup(mode: DampingMode) -> (Net, Vec3s, Vec3s, Vec<f64>, Contact) {
     setup_nodes(mode, [37, 29])
 }
 
 fn setup_nodes(mode: DampingMode, nodes: [u32; 2]) -> (Net, Vec3s, Vec3s, Vec<f64>, Contact) {
-    let cfg = NetConfig {
-        nodes,
-        spacing: [2.0, 1.5],
-        layout: Layout::StructuralShearBend,
-        pinned: Pinned::Corners,
-        damping_mode: mode,
-        break_force: 30.0,
-        ..NetConfig::default()
-    };
-    let mut net = Net::new(&cfg);
-    let mut rng = Lcg(11);
-    let mut x = net.rest_positions();
-    let mut v = crate::integrate::zeros3(net.len());
-    for a in 0..3 {
-        for p in 0..net.len() {
-            x[a][p] = f64::from((x[a][p] + 0.3 * rng.next()) as f32);
-            v[a][p] = f64::from(rng.next() as f32);
-        }
-    }
-    for f in 0..net.families.len() {
-        for p in (f * 7..net.len()).step_by(53) {
-            net.families[f].cut(p % net.nx, p / net.nx);
-        }
-    }
-    let w = net
-        .pinned
-        .iter()
-        .map(|&p| if p { 0.0 } else { 8.0 })
-        .collect();
-    let contact = Contact::new(&ContactConfig {
-        activation_distance: 6.0,
-        rest_length: 6.0,
-        ..ContactConfig::default()
-    });
-    (net, x, v, w, contact)
+    let (net, x, v, w, contact, _) = setup_net(nodes, Layout::StructuralShearBend, mode, true);
+    (net, widen(&narrow(&x)), widen(&narrow(&v)), w, contact)
 }
 
-fn list(contact: &Contact) -> crate::forces::ForceList {
-    crate::forces::ForceList {
-        gravity: crate::forces::Gravity {
-            acceleration: [0.0, -9.81, 0.0],
-        },
-        contact: contact.clone(),
-        extra: Vec::new(),
-    }
+/// The force list of the tests: the contact springs and gravity along −y.
+fn terms(contact: &Contact) -> crate::forces::ForceList {
+    list(contact, [0.0, -9.81, 0.0])
 }
 
 #[test]
@@ -180,24 +132,9 @@ fn the_f32_pre_check_never_hides_a_spring_over_the_limit() {
         .collect();
     assert!(tears.iter().any(|&b| b) && tears.iter().any(|&b| !b));
     for t in 0..n {
-        let one = |v: &[f32]| vec![v[t]];
-        let q: [Vec<f32>; 3] = std::array::from_fn(|a| one(&xq[a]));
-        let z = [0.0f32];
-        let mask = [1.0f32];
-        let row = SpringRow {
-            xp: [&z[..], &z[..], &z[..]],
-            xq: [&q[0][..], &q[1][..], &q[2][..]],
-            vp: [&z[..], &z[..], &z[..]],
-            vq: [&z[..], &z[..], &z[..]],
-            mask: &mask,
-            law,
-            rest,
-            limit,
-        };
-        let mut f: [Vec<f32>; 3] = std::array::from_fn(|_| vec![0.0]);
-        let [a, b, c] = &mut f;
-        let sink = crate::net::kernel::Put([&mut a[..], &mut b[..], &mut c[..]]);
-        let over = spring_row::<f32, true, false, _>(&row, sink);
+        // One spring a call: the flag is the row's.
+        let q = [&xq[0][t..=t], &xq[1][t..=t], &xq[2][t..=t]];
+        let over = pre_check(law, rest, limit, q, &[true]);
         assert!(
             over || !tears[t],
             "spring {t} tears but the f32 pre-check missed it"
@@ -212,7 +149,7 @@ fn the_f32_step_is_the_f64_step_to_f32_rounding_and_the_same_bits_for_any_cut() 
         let n = net.len();
         let ball = [1.0, 0.5, 3.0];
         let dt = 1e-3;
-        let terms = list(&contact);
+        let terms = terms(&contact);
         let (mut x64, mut v64) = (x.clone(), v.clone());
         let rep64 = net.fused_symplectic_step(
             &mut x64,
@@ -302,7 +239,38 @@ fn the_f32_step_is_the_f64_step_to_f32_rounding_and_the_same_bits_for_any_cut() 
     }
 }
 
-/// The kernel's pre-check over `lengths` (springs along x from the origin) in `R`.
+/// The kernel's pre-check (whether the row loop flags a spring possibly over the limit) for
+/// springs from the origin to `xq`, at rest, in `R`; `alive` false: a broken spring (mask 0).
+fn pre_check<R: Real>(
+    law: SpringLaw,
+    rest: f64,
+    limit: f64,
+    xq: [&[R]; 3],
+    alive: &[bool],
+) -> bool {
+    let n = alive.len();
+    let z = vec![R::ZERO; n];
+    let mask: Vec<R> = alive
+        .iter()
+        .map(|&a| if a { R::ONE } else { R::ZERO })
+        .collect();
+    let row = SpringRow {
+        xp: [&z[..], &z[..], &z[..]],
+        xq,
+        vp: [&z[..], &z[..], &z[..]],
+        vq: [&z[..], &z[..], &z[..]],
+        mask: &mask,
+        law,
+        rest,
+        limit,
+    };
+    let mut f: [Vec<R>; 3] = std::array::from_fn(|_| vec![R::ZERO; n]);
+    let [a, b, c] = &mut f;
+    let sink = crate::net::kernel::Put([&mut a[..], &mut b[..], &mut c[..]]);
+    spring_row::<R, true, false, _>(&row, sink)
+}
+
+/// [`pre_check`] of springs along x of the given lengths.
 fn flagged<R: Real>(law: SpringLaw, rest: f64, limit: f64, lengths: &[f64]) -> bool {
     flagged_alive::<R>(law, rest, limit, lengths, &vec![true; lengths.len()])
 }
@@ -315,27 +283,9 @@ fn flagged_alive<R: Real>(
     lengths: &[f64],
     alive: &[bool],
 ) -> bool {
-    let n = lengths.len();
     let q: Vec<R> = lengths.iter().map(|&l| R::of(l)).collect();
-    let z = vec![R::ZERO; n];
-    let mask: Vec<R> = alive
-        .iter()
-        .map(|&a| if a { R::ONE } else { R::ZERO })
-        .collect();
-    let row = SpringRow {
-        xp: [&z[..], &z[..], &z[..]],
-        xq: [&q[..], &z[..], &z[..]],
-        vp: [&z[..], &z[..], &z[..]],
-        vq: [&z[..], &z[..], &z[..]],
-        mask: &mask,
-        law,
-        rest,
-        limit,
-    };
-    let mut f: [Vec<R>; 3] = std::array::from_fn(|_| vec![R::ZERO; n]);
-    let [a, b, c] = &mut f;
-    let sink = crate::net::kernel::Put([&mut a[..], &mut b[..], &mut c[..]]);
-    spring_row::<R, true, false, _>(&row, sink)
+    let z = vec![R::ZERO; q.len()];
+    pre_check(law, rest, limit, [&q, &z, &z], alive)
 }
 
 #[test]
@@ -382,7 +332,7 @@ fn the_parallel_banded_sweep_writes_the_f32_state_back_exactly() {
     assert!(net.len() >= crate::par::PARALLEL_THRESHOLD);
     let n = net.len();
     let w32: Vec<f32> = w.iter().map(|&m| m as f32).collect();
-    let terms = list(&contact);
+    let terms = terms(&contact);
     let pool = |k| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(k)
