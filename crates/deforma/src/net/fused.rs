@@ -27,13 +27,14 @@ use crate::net::DampingMode;
 use crate::term::ForceTerm;
 use crate::Vec3s;
 
-/// One band's work: its index, its scratch, its ghost rows, and its rows of the six state arrays.
+/// One band's work: its index, its scratch, its ghost rows, and its rows of the six state arrays
+/// and of the write-back.
 type BandJob<'a, R> = (
-    usize,
     (
+        usize,
         ((&'a mut Band<R>, &'a [Vec<R>; 6]), &'a mut [[f64; 7]]),
-        ([&'a mut [R]; 6], WriteBack<'a>),
     ),
+    ([&'a mut [R]; 6], WriteBack<'a>),
 );
 
 #[derive(Debug, Clone, Default)]
@@ -270,7 +271,7 @@ impl Net {
         // Phase 2: the sweep, each band writing only its own rows.
         let [x0, x1, x2] = x.split_mut();
         let [v0, v1, v2] = v.split_mut();
-        let work = |(b, (((band, ghost), sums), (own, back))): BandJob<R>| {
+        let work = |((b, ((band, ghost), sums)), (own, back)): BandJob<R>| {
             let b0 = b * band_rows;
             let b1 = (b0 + band_rows).min(ny);
             let mut own = own;
@@ -279,70 +280,35 @@ impl Net {
                 band, ghost, sums, &ups, rows, &mut own, back, inv_mass, gravity, terms, ball, dt_r,
             );
         };
+        let state = [x0, x1, x2, v0, v1, v2].map(|s| &mut s[..n]);
         if parallel {
+            // Each band's rows of the write-back too, or none.
+            let backs = match back {
+                Some(b) => rayon::iter::Either::Left(par_chunks6(b, chunk).map(Some)),
+                None => rayon::iter::Either::Right((0..bands).into_par_iter().map(|_| None)),
+            };
             scratch
                 .bands
                 .par_iter_mut()
                 .zip(scratch.ghosts.par_iter())
                 .zip(scratch.row_sums.par_chunks_mut(band_rows))
                 .enumerate()
-                .zip(
-                    x0[..n]
-                        .par_chunks_mut(chunk)
-                        .zip(x1[..n].par_chunks_mut(chunk))
-                        .zip(x2[..n].par_chunks_mut(chunk))
-                        .zip(
-                            v0[..n]
-                                .par_chunks_mut(chunk)
-                                .zip(v1[..n].par_chunks_mut(chunk)),
-                        )
-                        .zip(v2[..n].par_chunks_mut(chunk))
-                        .zip(match back {
-                            Some([a, b, c, d, e, f]) => rayon::iter::Either::Left(
-                                a.par_chunks_mut(chunk)
-                                    .zip(b.par_chunks_mut(chunk))
-                                    .zip(c.par_chunks_mut(chunk))
-                                    .zip(d.par_chunks_mut(chunk))
-                                    .zip(e.par_chunks_mut(chunk))
-                                    .zip(f.par_chunks_mut(chunk))
-                                    .map(|(((((a, b), c), d), e), f)| Some([a, b, c, d, e, f])),
-                            ),
-                            None => {
-                                rayon::iter::Either::Right((0..bands).into_par_iter().map(|_| None))
-                            }
-                        }),
-                )
-                .map(|((b, band), (((((a, bb), c), (d, e)), f), back))| {
-                    (b, (band, ([a, bb, c, d, e, f], back)))
-                })
+                .zip(par_chunks6(state, chunk).zip(backs))
                 .for_each(work);
         } else {
+            let backs = back
+                .map(|b| chunks6(b, chunk))
+                .into_iter()
+                .flatten()
+                .map(Some)
+                .chain(std::iter::repeat_with(|| None));
             scratch
                 .bands
                 .iter_mut()
                 .zip(scratch.ghosts.iter())
                 .zip(scratch.row_sums.chunks_mut(band_rows))
                 .enumerate()
-                .zip(
-                    x0[..n]
-                        .chunks_mut(chunk)
-                        .zip(x1[..n].chunks_mut(chunk))
-                        .zip(x2[..n].chunks_mut(chunk))
-                        .zip(v0[..n].chunks_mut(chunk).zip(v1[..n].chunks_mut(chunk)))
-                        .zip(v2[..n].chunks_mut(chunk))
-                        .zip({
-                            let mut chunks = back.map(|arr| arr.map(|s| s.chunks_mut(chunk)));
-                            std::iter::from_fn(move || {
-                                Some(chunks.as_mut().map(|cs| {
-                                    cs.each_mut()
-                                        .map(|c| c.next().expect("a chunk of each array a band"))
-                                }))
-                            })
-                        }),
-                )
-                .map(|((b, band), (((((a, bb), c), (d, e)), f), back))| {
-                    (b, (band, ([a, bb, c, d, e, f], back)))
-                })
+                .zip(chunks6(state, chunk).zip(backs))
                 .for_each(work);
         }
         scratch.ups = ups;
@@ -605,6 +571,31 @@ impl Net {
             ball_force[2],
         ];
     }
+}
+
+/// Six arrays (x0, x1, x2, v0, v1, v2) cut into pieces of `chunk`, one `[piece; 6]` a band,
+/// for rayon.
+fn par_chunks6<T: Send>(
+    s: [&mut [T]; 6],
+    chunk: usize,
+) -> impl IndexedParallelIterator<Item = [&mut [T]; 6]> {
+    let [a, b, c, d, e, f] = s;
+    a.par_chunks_mut(chunk)
+        .zip(b.par_chunks_mut(chunk))
+        .zip(c.par_chunks_mut(chunk))
+        .zip(d.par_chunks_mut(chunk))
+        .zip(e.par_chunks_mut(chunk))
+        .zip(f.par_chunks_mut(chunk))
+        .map(|(((((a, b), c), d), e), f)| [a, b, c, d, e, f])
+}
+
+/// The same pieces in order, on this thread.
+fn chunks6<T>(s: [&mut [T]; 6], chunk: usize) -> impl Iterator<Item = [&mut [T]; 6]> {
+    let mut cs = s.map(|s| s.chunks_mut(chunk));
+    std::iter::from_fn(move || {
+        let [a, b, c, d, e, f] = cs.each_mut().map(|c| c.next());
+        Some([a?, b?, c?, d?, e?, f?])
+    })
 }
 
 /// The rows a band reads: its own (row b0 first) and its ghost rows (b0 − 2, b0 − 1, b1,
