@@ -43,6 +43,9 @@
 //! Baraff–Witkin filter with everything constrained — and exert the net's external force).
 //!
 //! # Cost and determinism
+//! Each spring's length is computed once a step, in the assembly of its block, which also
+//! keeps its tension `e = k (l − L)`: the right-hand side's spring forces `±e u` are summed
+//! from the blocks in the same pass as the preconditioner, not by a second force evaluation.
 //! The product `A p` gathers per particle (each row reads its own springs, no scatter), rows in
 //! parallel for large nets; dot products sum fixed chunks in a fixed order. The result is the
 //! same bits whatever the thread count. All buffers are kept between steps: a step allocates
@@ -53,7 +56,7 @@ use rayon::prelude::*;
 use crate::forces::{ForceList, ForceTerm, PointBlocks};
 use crate::integrate::{zeros3, State};
 use crate::net::Net;
-use crate::par::{CHUNK, PARALLEL_THRESHOLD};
+use crate::par::{chunks6, par_chunks6, CHUNK, PARALLEL_THRESHOLD};
 use crate::Vec3s;
 
 /// What the implicit integrator needs of the system it steps.
@@ -89,9 +92,10 @@ pub struct CgReport {
 #[derive(Debug, Clone, Default)]
 pub struct ImplicitEuler {
     /// Per spring family, the five components `[ux, uy, uz, cI, cU]` of the block
-    /// `cI I + cU u uᵀ`, each an array over source particles (zero for dead or off-grid
-    /// springs), so that `apply`'s row loops read them contiguously.
-    blocks: Vec<[Vec<f64>; 5]>,
+    /// `cI I + cU u uᵀ` and the spring's elastic tension `e` (its force on the source end is
+    /// `e u`), each an array over source particles (zero for dead or off-grid springs), so
+    /// that `apply`'s row loops read them contiguously.
+    blocks: Vec<[Vec<f64>; 6]>,
     /// Per particle, the force list's blocks (see [`PointBlocks`]): to the ball (the contact
     /// springs) and to fixed points.
     points: PointBlocks,
@@ -152,13 +156,10 @@ impl ImplicitEuler {
     pub fn step(&mut self, sys: &ImplicitSystem, s: &mut State, h: f64) -> CgReport {
         let n = sys.net.len();
         debug_assert_eq!(s.len(), n + 1);
+        // The blocks, the preconditioner, and in b the springs' elastic forces.
         self.prepare(sys, &s.x, h);
 
         // b = M v0 + h (elastic + contact + gravity forces).
-        for a in self.b.iter_mut() {
-            a.fill(0.0);
-        }
-        sys.net.add_spring_forces(&s.x, &self.zero, &mut self.b);
         // The contact springs that exist (within the activation distance), counted as the
         // explicit paths count them: a stretched one, which pushes nothing, counts too.
         let contacts = sys.forces.add_forces(&s.x, &self.zero, n, &mut self.b);
@@ -226,8 +227,8 @@ impl ImplicitEuler {
         report
     }
 
-    /// The buffers sized for the net and the ball, the masses, and the system's blocks and
-    /// preconditioner at positions `x` ([`ImplicitEuler::assemble`]).
+    /// The buffers sized for the net and the ball, the masses, and the system's blocks,
+    /// preconditioner and spring forces at positions `x` ([`ImplicitEuler::assemble`]).
     fn prepare(&mut self, sys: &ImplicitSystem, x: &Vec3s, h: f64) {
         let n = sys.net.len();
         self.resize(n + 1);
@@ -235,7 +236,7 @@ impl ImplicitEuler {
             || self.blocks.first().is_some_and(|b| b[0].len() != n)
         {
             self.blocks = (0..sys.net.families.len())
-                .map(|_| [(); 5].map(|_| vec![0.0; n]))
+                .map(|_| [(); 6].map(|_| vec![0.0; n]))
                 .collect();
         }
         for (m, &w) in self.mass.iter_mut().zip(sys.inv_mass) {
@@ -244,7 +245,10 @@ impl ImplicitEuler {
         self.assemble(sys, x, h);
     }
 
-    /// Fills the spring and contact blocks and the preconditioner at positions `x`.
+    /// Fills the spring and contact blocks and the preconditioner at positions `x`, and sets
+    /// `b` to the springs' elastic forces there (the ball's entry 0): each particle's sum over
+    /// its springs of `±e u` from the blocks, in the order of a loop over its own springs
+    /// (family by family, source end first), the pass that sums the diagonal.
     fn assemble(&mut self, sys: &ImplicitSystem, x: &Vec3s, h: f64) {
         let net = sys.net;
         let (nx, ny) = (net.nx, net.ny);
@@ -253,37 +257,52 @@ impl ImplicitEuler {
         let parallel = n >= PARALLEL_THRESHOLD;
         for (fam, blocks) in net.families.iter().zip(self.blocks.iter_mut()) {
             let (di, dj, rest) = (fam.di, fam.dj, fam.rest_length);
-            let row = |j: usize, out: [&mut [f64]; 5]| {
-                let [o0, o1, o2, o3, o4] = out;
-                for i in 0..o0.len() {
-                    let mut o = [0.0; 5];
-                    if fam.is_alive(i, j) {
-                        let a = j * nx + i;
-                        let b = ((j as isize + dj) as usize) * nx + (i as isize + di) as usize;
-                        let d = [x[0][b] - x[0][a], x[1][b] - x[1][a], x[2][b] - x[2][a]];
-                        o = law.jacobian_block(d, rest, h);
+            // Source columns with a far end on the grid: c0..c1 (the only ones alive).
+            let c0 = (-di).max(0) as usize;
+            let c1 = (nx as isize - di).min(nx as isize).max(c0 as isize) as usize;
+            let len = c1 - c0;
+            let row = |j: usize, mut out: [&mut [f64]; 6]| {
+                let jb = j as isize + dj;
+                if jb < 0 || jb >= ny as isize || len == 0 {
+                    for o in out {
+                        o.fill(0.0);
                     }
-                    [o0[i], o1[i], o2[i], o3[i], o4[i]] = o;
+                    return;
+                }
+                for o in out.iter_mut() {
+                    o[..c0].fill(0.0);
+                    o[c1..].fill(0.0);
+                }
+                // The source ends a (columns c0..c1 of row j) and far ends b, contiguous.
+                let (a0, b0) = (j * nx + c0, jb as usize * nx + (c0 as isize + di) as usize);
+                let xa: [&[f64]; 3] = std::array::from_fn(|k| &x[k][a0..a0 + len]);
+                let xb: [&[f64]; 3] = std::array::from_fn(|k| &x[k][b0..b0 + len]);
+                // A row without a cut spring needs no look at the alive bits.
+                let intact = fam.row_intact(j);
+                let [o0, o1, o2, o3, o4, o5] = out.map(|o| &mut o[c0..c1]);
+                for t in 0..len {
+                    let d = [
+                        xb[0][t] - xa[0][t],
+                        xb[1][t] - xa[1][t],
+                        xb[2][t] - xa[2][t],
+                    ];
+                    let mut o = law.jacobian_block(d, rest, h);
+                    if !intact && !fam.is_alive(c0 + t, j) {
+                        o = [0.0; 6];
+                    }
+                    [o0[t], o1[t], o2[t], o3[t], o4[t], o5[t]] = o;
                 }
             };
             debug_assert_eq!(blocks[0].len(), nx * ny);
-            let [b0, b1, b2, b3, b4] = blocks;
+            let blocks = blocks.each_mut().map(|b| b.as_mut_slice());
             if parallel {
-                b0.par_chunks_mut(nx)
-                    .zip(b1.par_chunks_mut(nx))
-                    .zip(b2.par_chunks_mut(nx))
-                    .zip(b3.par_chunks_mut(nx))
-                    .zip(b4.par_chunks_mut(nx))
+                par_chunks6(blocks, nx)
                     .enumerate()
-                    .for_each(|(j, ((((a, b), c), d), e))| row(j, [a, b, c, d, e]));
+                    .for_each(|(j, out)| row(j, out));
             } else {
-                b0.chunks_mut(nx)
-                    .zip(b1.chunks_mut(nx))
-                    .zip(b2.chunks_mut(nx))
-                    .zip(b3.chunks_mut(nx))
-                    .zip(b4.chunks_mut(nx))
+                chunks6(blocks, nx)
                     .enumerate()
-                    .for_each(|(j, ((((a, b), c), d), e))| row(j, [a, b, c, d, e]));
+                    .for_each(|(j, out)| row(j, out));
             }
         }
         // The force list's blocks (the contact springs: h² k_c u uᵀ while one pushes).
@@ -300,15 +319,21 @@ impl ImplicitEuler {
         // blocks; 0 for a pinned particle.
         let mass = &self.mass;
         let (blocks, points) = (&self.blocks, &self.points);
-        let row = |j: usize, mut o: [&mut [f64]; 3]| {
+        let row = |j: usize, out: [&mut [f64]; 6]| {
+            let [ox, oy, oz, fx, fy, fz] = out;
+            let (mut o, fo) = ([ox, oy, oz], [fx, fy, fz]);
             let base = j * nx;
             let mut d: [[f64; 64]; 3] = [[0.0; 64]; 3];
+            let mut f: [[f64; 64]; 3] = [[0.0; 64]; 3];
             // In pieces of 64 columns, so the sums stay in registers and L1.
             for s0 in (0..nx).step_by(64) {
                 let s1 = (s0 + 64).min(nx);
                 let w = s1 - s0;
                 for d in d.iter_mut() {
                     d[..w].copy_from_slice(&mass[base + s0..base + s1]);
+                }
+                for f in f.iter_mut() {
+                    f[..w].fill(0.0);
                 }
                 for (fam, fb) in net.families.iter().zip(blocks) {
                     let (di, dj) = (fam.di, fam.dj);
@@ -332,11 +357,19 @@ impl ImplicitEuler {
                         let row_b = if source { base } else { end as usize * nx };
                         let src = (row_b as isize + lo as isize + shift) as usize;
                         let len = hi - lo;
-                        let [u0, u1, u2, ci, cu] = std::array::from_fn(|k| &fb[k][src..src + len]);
+                        let [u0, u1, u2, ci, cu, e] =
+                            std::array::from_fn(|k| &fb[k][src..src + len]);
                         for (ax, u) in [u0, u1, u2].into_iter().enumerate() {
                             let dd = &mut d[ax][lo - s0..hi - s0];
+                            let ff = &mut f[ax][lo - s0..hi - s0];
                             for t in 0..len {
                                 dd[t] += ci[t] + cu[t] * u[t] * u[t];
+                                // e u pulls the source end toward the far end, the far end back.
+                                if source {
+                                    ff[t] += e[t] * u[t];
+                                } else {
+                                    ff[t] -= e[t] * u[t];
+                                }
                             }
                         }
                     }
@@ -357,26 +390,27 @@ impl ImplicitEuler {
                             1.0 / d[ax][i - s0]
                         };
                     }
+                    fo[ax][s0..s1].copy_from_slice(&f[ax][..w]);
                 }
             }
         };
-        let [dx, dy, dz] = self.inv_diag.split_mut();
+        // Each array split at the ball: the net's rows, then the ball's entry.
+        let [d0, d1, d2] = self.inv_diag.split_mut();
+        let [b0, b1, b2] = self.b.split_mut();
+        let [s0, s1, s2, s3, s4, s5] = [d0, d1, d2, b0, b1, b2].map(|a| a.split_at_mut(n));
+        let out = [s0.0, s1.0, s2.0, s3.0, s4.0, s5.0];
+        let ball_diag = [s0.1, s1.1, s2.1];
+        for b in [s3.1, s4.1, s5.1] {
+            b[0] = 0.0;
+        }
         if parallel {
-            dx[..n]
-                .par_chunks_mut(nx)
-                .zip(dy[..n].par_chunks_mut(nx))
-                .zip(dz[..n].par_chunks_mut(nx))
+            par_chunks6(out, nx)
                 .enumerate()
-                .for_each(|(j, ((x, y), z))| row(j, [x, y, z]));
+                .for_each(|(j, out)| row(j, out));
         } else {
-            for (j, ((x, y), z)) in dx[..n]
-                .chunks_mut(nx)
-                .zip(dy[..n].chunks_mut(nx))
-                .zip(dz[..n].chunks_mut(nx))
+            chunks6(out, nx)
                 .enumerate()
-            {
-                row(j, [x, y, z]);
-            }
+                .for_each(|(j, out)| row(j, out));
         }
         // The ball's row: its mass, every contact block, and a term holding the ball itself
         // (a hand: its block to a fixed point).
@@ -386,8 +420,8 @@ impl ImplicitEuler {
                 *d += blk[3] + blk[4] * blk[ax] * blk[ax];
             }
         }
-        for (ax, o) in [dx, dy, dz].into_iter().enumerate() {
-            o[n] = if mass[n] == 0.0 { 0.0 } else { 1.0 / dsum[ax] };
+        for (ax, o) in ball_diag.into_iter().enumerate() {
+            o[0] = if mass[n] == 0.0 { 0.0 } else { 1.0 / dsum[ax] };
         }
     }
 
@@ -711,11 +745,10 @@ mod tests {
     use crate::forces::{ForceList, Gravity};
     use crate::net::{Layout, NetConfig, Pinned};
 
-    /// The Jacobi preconditioner is 1 / diag(A), each diagonal entry measured independently
-    /// as e_iᵀ A e_i through the product, on a net with every family, broken springs, pinned
-    /// corners and contact springs pushing on the ball (whose row sums them all).
-    #[test]
-    fn the_preconditioner_is_the_inverse_diagonal_of_the_product() {
+    /// A net with every family, broken springs, pinned corners and contact springs pushing on
+    /// the ball (whose row sums them all), bent so that no two springs share a direction: the
+    /// net, positions (the ball last), inverse masses and force list.
+    fn bent_net() -> (Net, Vec3s, Vec<f64>, ForceList) {
         let cfg = NetConfig {
             nodes: [7, 6],
             spacing: [2.0, 1.5],
@@ -732,7 +765,6 @@ mod tests {
         let mut x = zeros3(n + 1);
         for a in 0..3 {
             for p in 0..n {
-                // A deterministic bend, so no two springs share a direction.
                 x[a][p] = rest[a][p] + 0.2 * ((p * (a + 3)) as f64).sin();
             }
         }
@@ -754,6 +786,15 @@ mod tests {
             }),
             extra: Vec::new(),
         };
+        (net, x, inv_mass, forces)
+    }
+
+    /// The Jacobi preconditioner is 1 / diag(A), each diagonal entry measured independently
+    /// as e_iᵀ A e_i through the product, on [`bent_net`].
+    #[test]
+    fn the_preconditioner_is_the_inverse_diagonal_of_the_product() {
+        let (net, x, inv_mass, forces) = bent_net();
+        let n = net.len();
         let sys = ImplicitSystem {
             net: &net,
             forces: &forces,
@@ -777,6 +818,57 @@ mod tests {
                     "particle {a} axis {ax}: {got} against 1 / {diag}"
                 );
             }
+        }
+    }
+
+    /// The assembly's spring forces (`b` before the step adds the rest) are the net's own
+    /// force kernel's elastic forces, particle by particle, to the rounding of the two ways
+    /// of writing them (`k (l − L) u` against `(k − k L / l) d`: a few units in the last place
+    /// of each spring's force), and the ball's entry is 0.
+    #[test]
+    fn the_assembly_gives_the_elastic_spring_forces() {
+        let (net, x, inv_mass, forces) = bent_net();
+        let n = net.len();
+        let sys = ImplicitSystem {
+            net: &net,
+            forces: &forces,
+            inv_mass: &inv_mass,
+            tolerance: 1e-10,
+            max_iterations: 100,
+        };
+        let mut ie = ImplicitEuler::new(n + 1);
+        ie.prepare(&sys, &x, 1e-2);
+        let mut want = zeros3(n + 1);
+        net.add_spring_forces(&x, &zeros3(n + 1), &mut want);
+        // Every particle's sum is bounded by the sum of every spring's |tension|.
+        let law = net.law();
+        let mut scale = 0.0;
+        for fam in &net.families {
+            for j in 0..net.ny {
+                for i in 0..net.nx {
+                    if fam.is_alive(i, j) {
+                        let b = (j as isize + fam.dj) as usize * net.nx
+                            + (i as isize + fam.di) as usize;
+                        let a = j * net.nx + i;
+                        let d = [0, 1, 2].map(|k| x[k][b] - x[k][a]);
+                        scale += law
+                            .tension(crate::net::spring::length(d), fam.rest_length)
+                            .abs();
+                    }
+                }
+            }
+        }
+        assert!(scale > 1.0, "the net should be stretched: {scale}");
+        let tol = 64.0 * f64::EPSILON * scale;
+        for ax in 0..3 {
+            for a in 0..n {
+                let (got, w) = (ie.b[ax][a], want[ax][a]);
+                assert!(
+                    (got - w).abs() <= tol,
+                    "particle {a} axis {ax}: {got} against the kernel's {w} (tolerance {tol})"
+                );
+            }
+            assert_eq!(ie.b[ax][n], 0.0, "the ball's entry");
         }
     }
 }

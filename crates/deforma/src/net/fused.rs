@@ -24,6 +24,7 @@ use super::sweep::{FusedReport, Up};
 use super::update::{update_row, WriteBack};
 use super::Net;
 use crate::net::DampingMode;
+use crate::par::{chunks6, par_chunks6};
 use crate::term::ForceTerm;
 use crate::Vec3s;
 
@@ -571,31 +572,6 @@ impl Net {
             ball_force[2],
         ];
     }
-}
-
-/// Six arrays (x0, x1, x2, v0, v1, v2) cut into pieces of `chunk`, one `[piece; 6]` a band,
-/// for rayon.
-fn par_chunks6<T: Send>(
-    s: [&mut [T]; 6],
-    chunk: usize,
-) -> impl IndexedParallelIterator<Item = [&mut [T]; 6]> {
-    let [a, b, c, d, e, f] = s;
-    a.par_chunks_mut(chunk)
-        .zip(b.par_chunks_mut(chunk))
-        .zip(c.par_chunks_mut(chunk))
-        .zip(d.par_chunks_mut(chunk))
-        .zip(e.par_chunks_mut(chunk))
-        .zip(f.par_chunks_mut(chunk))
-        .map(|(((((a, b), c), d), e), f)| [a, b, c, d, e, f])
-}
-
-/// The same pieces in order, on this thread.
-fn chunks6<T>(s: [&mut [T]; 6], chunk: usize) -> impl Iterator<Item = [&mut [T]; 6]> {
-    let mut cs = s.map(|s| s.chunks_mut(chunk));
-    std::iter::from_fn(move || {
-        let [a, b, c, d, e, f] = cs.each_mut().map(|c| c.next());
-        Some([a?, b?, c?, d?, e?, f?])
-    })
 }
 
 /// The rows a band reads: its own (row b0 first) and its ghost rows (b0 − 2, b0 − 1, b1,

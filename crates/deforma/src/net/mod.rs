@@ -62,6 +62,13 @@ impl SpringFamily {
         (self.alive[j * self.wpr + (i >> 6)] >> (i & 63)) & 1 == 1
     }
 
+    /// Whether no spring from row j was cut: then exactly those with a far end on the grid
+    /// are alive.
+    #[inline]
+    pub(crate) fn row_intact(&self, j: usize) -> bool {
+        self.row_broken[j] == 0
+    }
+
     /// Live springs in this family.
     pub fn live_count(&self) -> usize {
         self.alive.iter().map(|w| w.count_ones() as usize).sum()

@@ -136,12 +136,15 @@ impl SpringLaw {
         0.5 * self.stiffness * (l - rest).powi(2)
     }
 
-    /// Implicit Euler's block `h kd P + h² k S` of a spring with d = x_b − x_a, as
-    /// `[ux, uy, uz, ci, cu]` for `ci I + cu u uᵀ`: S = t I + (1 − t) u uᵀ with
-    /// t = max(0, 1 − L/l) (the definite part of the stiffness), P = I (relative damping) or
-    /// u uᵀ (axial). A spring of length 0 has no direction: its block is `ci I` only.
+    /// Implicit Euler's block `h kd P + h² k S` of a spring with d = x_b − x_a, and its
+    /// elastic tension, as `[ux, uy, uz, ci, cu, e]`: the block is `ci I + cu u uᵀ`, with
+    /// S = t I + (1 − t) u uᵀ, t = max(0, 1 − L/l) (the definite part of the stiffness), P = I
+    /// (relative damping) or u uᵀ (axial); `e = k (l − L)` ([`SpringLaw::tension`]), so the
+    /// spring's elastic force on end a is `e u` (on b, `−e u`). A spring of length 0 has no
+    /// direction: its block is `ci I` only and its force 0.
+    #[inline(always)]
     #[must_use]
-    pub fn jacobian_block(&self, d: [f64; 3], rest: f64, h: f64) -> [f64; 5] {
+    pub fn jacobian_block(&self, d: [f64; 3], rest: f64, h: f64) -> [f64; 6] {
         let (k, kd) = (self.stiffness, self.damping);
         let l = length(d);
         let (u, t) = if l > 0.0 {
@@ -162,7 +165,7 @@ impl SpringLaw {
         if l == 0.0 {
             cu = 0.0;
         }
-        [u[0], u[1], u[2], ci, cu]
+        [u[0], u[1], u[2], ci, cu, self.tension(l, rest)]
     }
 
     /// The load front ends colour a spring by: its elastic tension over `limit` (1 = about to
@@ -251,13 +254,22 @@ mod tests {
         // Stretched: l = 5 (a 3-4-5 triangle), L = 4, t = 1 − L/l = 0.2.
         let b = rel.jacobian_block([3.0, 4.0, 0.0], 4.0, h);
         let t = 0.2;
-        let expect = [0.6, 0.8, 0.0, h * h * k * t + h * kd, h * h * k * (1.0 - t)];
-        for c in 0..5 {
+        let expect = [
+            0.6,
+            0.8,
+            0.0,
+            h * h * k * t + h * kd,
+            h * h * k * (1.0 - t),
+            k * (5.0 - 4.0),
+        ];
+        for c in 0..6 {
             assert!((b[c] - expect[c]).abs() < 1e-15, "{c}: {b:?} vs {expect:?}");
         }
         // Compressed: t clamps at 0, the block is h² k u uᵀ (+ damping).
         let b = rel.jacobian_block([3.0, 4.0, 0.0], 10.0, h);
         assert!((b[3] - h * kd).abs() < 1e-15 && (b[4] - h * h * k).abs() < 1e-15);
+        // ... and its tension pushes: k (5 − 10).
+        assert_eq!(b[5], -500.0);
         // Out of the plane: the unit vector's every component.
         let b = rel.jacobian_block([2.0, 3.0, 6.0], 4.0, h);
         for (c, u) in [2.0 / 7.0, 3.0 / 7.0, 6.0 / 7.0].into_iter().enumerate() {
@@ -273,7 +285,9 @@ mod tests {
         assert!((b[4] - (h * h * k * (1.0 - t) + h * kd)).abs() < 1e-15);
         // Zero length: no direction, the isotropic part only.
         let b = rel.jacobian_block([0.0; 3], 4.0, h);
-        assert_eq!(b, [0.0, 0.0, 0.0, h * kd, 0.0]);
+        assert_eq!(b[..5], [0.0, 0.0, 0.0, h * kd, 0.0]);
+        // Its tension is k (0 − L), but with no direction its force e u is 0.
+        assert_eq!(b[5], -400.0);
         // The tension and the tear test.
         assert_eq!(rel.tension(5.0, 4.0), 100.0);
         assert_eq!(rel.tension(3.0, 4.0), -100.0);
