@@ -13,7 +13,7 @@ use crate::check::non_negative;
 use crate::error::SceneError;
 use crate::Vec3s;
 
-use crate::par::{CHUNK, PARALLEL_THRESHOLD};
+use crate::par::{parallel, CHUNK};
 
 /// Contact-spring parameters.
 #[derive(Debug, Clone, PartialEq)]
@@ -83,17 +83,17 @@ impl Contact {
             (ball, count)
         };
         let (px, py, pz) = (&mut fx[..n], &mut fy[..n], &mut fz[..n]);
-        let parts: Vec<([f64; 3], usize)> = if n < PARALLEL_THRESHOLD {
-            px.chunks_mut(CHUNK)
-                .zip(py.chunks_mut(CHUNK))
-                .zip(pz.chunks_mut(CHUNK))
+        let parts: Vec<([f64; 3], usize)> = if parallel(n) {
+            px.par_chunks_mut(CHUNK)
+                .zip(py.par_chunks_mut(CHUNK))
+                .zip(pz.par_chunks_mut(CHUNK))
                 .enumerate()
                 .map(|(k, ((a, b), c))| chunk(k * CHUNK, a, b, c))
                 .collect()
         } else {
-            px.par_chunks_mut(CHUNK)
-                .zip(py.par_chunks_mut(CHUNK))
-                .zip(pz.par_chunks_mut(CHUNK))
+            px.chunks_mut(CHUNK)
+                .zip(py.chunks_mut(CHUNK))
+                .zip(pz.chunks_mut(CHUNK))
                 .enumerate()
                 .map(|(k, ((a, b), c))| chunk(k * CHUNK, a, b, c))
                 .collect()
@@ -170,7 +170,7 @@ impl Contact {
                 *t = th.max(0.0);
             }
         };
-        if n >= PARALLEL_THRESHOLD {
+        if parallel(n) {
             scratch.hit_t.par_iter_mut().enumerate().for_each(time);
         } else {
             scratch.hit_t.iter_mut().enumerate().for_each(time);
@@ -289,7 +289,7 @@ impl ForceTerm for Contact {
             }
         };
         let b = &mut blocks.to_ball[..n];
-        if n >= PARALLEL_THRESHOLD {
+        if parallel(n) {
             b.par_iter_mut().enumerate().for_each(fill);
         } else {
             b.iter_mut().enumerate().for_each(fill);
@@ -423,3 +423,253 @@ pub const KEYS: &[(&str, &str)] = &[
     ),
     ("contact.mode", "springs | swept"),
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::term::ForceTerm;
+
+    fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+        a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    }
+
+    fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+        [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+    }
+
+    fn axpy(a: [f64; 3], s: f64, b: [f64; 3]) -> [f64; 3] {
+        [a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2]]
+    }
+
+    /// The first t in [0, 1] with |d0 + t w| = r (the relative path meeting the sphere), from
+    /// the quadratic |w|² t² + 2 (d0·w) t + |d0|² − r² = 0.
+    fn impact_time(d0: [f64; 3], w: [f64; 3], r: f64) -> f64 {
+        let (a, b, c) = (dot(w, w), dot(d0, w), dot(d0, d0) - r * r);
+        (-b - (b * b - a * c).sqrt()) / a
+    }
+
+    /// A state of `ps` particles then the ball: positions at the step's start `x0`, and after
+    /// a step of `h` at the given velocities (x1 = x0 + h v, as the integrator leaves them).
+    fn stepped(x0: &[[f64; 3]], v: &[[f64; 3]], h: f64) -> (Vec3s, State) {
+        let n = x0.len();
+        let mut start = crate::integrate::zeros3(n);
+        let mut s = State::zeros(n);
+        for p in 0..n {
+            for ax in 0..3 {
+                start[ax][p] = x0[p][ax];
+                s.v[ax][p] = v[p][ax];
+                s.x[ax][p] = x0[p][ax] + h * v[p][ax];
+            }
+        }
+        (start, s)
+    }
+
+    fn close(a: [f64; 3], b: [f64; 3], tol: f64, what: &str) {
+        for ax in 0..3 {
+            assert!((a[ax] - b[ax]).abs() <= tol, "{what}: {a:?} against {b:?}");
+        }
+    }
+
+    /// One moving particle struck off-centre by the moving ball, in 3-D: the impact comes at
+    /// the time the two straight paths put them one radius apart, and the impulse is the
+    /// perfectly inelastic one along the normal there — equal and opposite (momentum kept),
+    /// leaving no relative normal velocity — with each body moved by its velocity change over
+    /// the rest of the step.
+    #[test]
+    fn a_swept_hit_is_the_inelastic_normal_impulse_at_the_time_of_impact() {
+        let (r, h) = (2.0, 0.1);
+        let (xp, vp) = ([0.3, -0.4, 0.2], [1.0, 2.0, -0.5]);
+        let (xc, vc) = ([0.9, 0.5, 4.0], [-1.5, -0.5, -30.0]);
+        let (wp, wc) = (4.0, 0.5);
+        let (x0, mut s) = stepped(&[xp, xc], &[vp, vc], h);
+        let contact = Contact::new(&ContactConfig::default());
+        let hits = contact.sweep(r, &x0, &mut s, &[wp, wc], h, &mut SweepScratch::default());
+        assert_eq!(hits, 1);
+        // The relative path d(t) = (xp − xc) + t h (vp − vc).
+        let t = impact_time(sub(xp, xc), [0, 1, 2].map(|a| h * (vp[a] - vc[a])), r);
+        assert!(t > 0.05 && t < 0.95, "the hit is inside the step: {t}");
+        let (pt, ct) = (axpy(xp, t * h, vp), axpy(xc, t * h, vc));
+        let nrm = sub(pt, ct).map(|c| c / r);
+        let vn = dot(sub(vp, vc), nrm);
+        assert!(vn < 0.0, "they approach");
+        let j = -vn / (wp + wc);
+        let (vp1, vc1) = (axpy(vp, wp * j, nrm), axpy(vc, -wc * j, nrm));
+        close(s.velocity(0), vp1, 1e-12, "particle velocity");
+        close(s.velocity(1), vc1, 1e-12, "ball velocity");
+        assert!(dot(sub(s.velocity(0), s.velocity(1)), nrm).abs() < 1e-12);
+        let momentum = |a: [f64; 3], b: [f64; 3]| [0, 1, 2].map(|k| a[k] / wp + b[k] / wc);
+        close(
+            momentum(s.velocity(0), s.velocity(1)),
+            momentum(vp, vc),
+            1e-12,
+            "momentum",
+        );
+        let rest = (1.0 - t) * h;
+        close(
+            s.position(0),
+            axpy(axpy(xp, h, vp), rest, sub(vp1, vp)),
+            1e-12,
+            "particle position",
+        );
+        close(
+            s.position(1),
+            axpy(axpy(xc, h, vc), rest, sub(vc1, vc)),
+            1e-12,
+            "ball position",
+        );
+    }
+
+    /// Two particles hit in one step: the second impact's normal is taken where the ball is at
+    /// that time, on its path as the first impulse changed it, and both impulses keep momentum.
+    #[test]
+    fn a_second_hit_in_a_step_meets_the_ball_slowed_by_the_first() {
+        let (r, h) = (1.0, 0.05);
+        let (xa, xb) = ([0.1, 0.0, 0.0], [0.6, 0.5, -0.6]);
+        let (xc, vc) = ([0.0, 0.0, 1.8], [0.0, 0.0, -40.0]);
+        let (wa, wb, wc) = (10.0, 3.0, 1.0);
+        let (x0, mut s) = stepped(&[xa, xb, xc], &[[0.0; 3], [0.0; 3], vc], h);
+        let contact = Contact::new(&ContactConfig::default());
+        let hits = contact.sweep(
+            r,
+            &x0,
+            &mut s,
+            &[wa, wb, wc],
+            h,
+            &mut SweepScratch::default(),
+        );
+        assert_eq!(hits, 2);
+        // The times from the straight paths; a is struck first.
+        let w = vc.map(|c| -h * c);
+        let (ta, tb) = (
+            impact_time(sub(xa, xc), w, r),
+            impact_time(sub(xb, xc), w, r),
+        );
+        assert!(0.0 < ta && ta < tb && tb < 1.0, "{ta} {tb}");
+        // First impulse, at the ball's straight-path position.
+        let na = sub(xa, axpy(xc, ta * h, vc)).map(|c| c / r);
+        let ja = dot(vc, na) / (wa + wc);
+        let vc1 = axpy(vc, -wc * ja, na);
+        // The ball then goes on at vc1: where it is at tb.
+        let cb = axpy(axpy(xc, ta * h, vc), (tb - ta) * h, vc1);
+        let d = sub(xb, cb);
+        let nb = d.map(|c| c / dot(d, d).sqrt());
+        let jb = dot(vc1, nb) / (wb + wc);
+        let vc2 = axpy(vc1, -wc * jb, nb);
+        close(s.velocity(0), na.map(|c| wa * ja * c), 1e-12, "particle a");
+        close(s.velocity(1), nb.map(|c| wb * jb * c), 1e-12, "particle b");
+        close(s.velocity(2), vc2, 1e-12, "ball");
+        // Momentum: the ball's alone before, shared after.
+        let p: [f64; 3] = [0, 1, 2].map(|k| s.v[k][0] / wa + s.v[k][1] / wb + s.v[k][2] / wc);
+        close(p, vc.map(|c| c / wc), 1e-12, "momentum");
+    }
+
+    /// The contact force at a general 3-D offset is `k_c (r − l) u` (u = d / l), pushing the
+    /// particle out; a spring past its rest length but inside the activation distance exists
+    /// and pushes nothing; none beyond the activation distance. Its rate bound is `k_c / m`.
+    #[test]
+    fn the_contact_force_is_k_c_times_the_compression_along_the_offset() {
+        let contact = Contact::new(&ContactConfig {
+            stiffness: 300.0,
+            activation_distance: 8.0,
+            rest_length: 6.0,
+            ..ContactConfig::default()
+        });
+        let d = [2.0, -3.0, 6.0]; // l = 7 > rest: exists, pushes nothing
+        assert_eq!(contact.force(d, 7.0), Some([0.0; 3]));
+        let d = [1.0, -2.0, 2.0]; // l = 3
+        let f = contact.force(d, 3.0).expect("a spring at 3 < 8");
+        let want = d.map(|c| 300.0 * (6.0 - 3.0) * c / 3.0);
+        close(f, want, 1e-12, "force");
+        assert_eq!(contact.force([0.0, 0.0, 9.0], 9.0), None);
+        assert_eq!(contact.rates(0.1), (3000.0, 0.0));
+    }
+
+    /// The swept mode's bound: the ball may travel up to its radius a step, not more.
+    #[test]
+    fn the_swept_bound_is_one_radius_a_step() {
+        let (h, r) = (0.01, 1.0);
+        assert!(
+            check_swept_travel([0.0, 60.0, -80.0], h, r).is_ok(),
+            "exactly r"
+        );
+        assert!(check_swept_travel([0.0, 0.0, -99.0], h, r).is_ok());
+        let e = check_swept_travel([0.0, 0.0, -101.0], h, r).unwrap_err();
+        assert!(e.to_string().contains("ball.velocity"), "{e}");
+    }
+
+    /// In the implicit system a contact spring has a block only while it pushes: closer than
+    /// both the activation distance and its rest length (here 8 and 6), and not at the centre.
+    #[test]
+    fn a_contact_block_only_while_the_spring_pushes() {
+        let contact = Contact::new(&ContactConfig {
+            stiffness: 300.0,
+            activation_distance: 8.0,
+            rest_length: 6.0,
+            ..ContactConfig::default()
+        });
+        let h = 0.01;
+        // Particles at distances 5 (pushing), 7 (a stretched spring: pushes nothing), 9 (no
+        // spring) and 0 (no direction), then the ball at the origin.
+        let (x0, _) = stepped(
+            &[
+                [3.0, 0.0, 4.0],
+                [0.0, 7.0, 0.0],
+                [0.0, 0.0, -9.0],
+                [0.0; 3],
+                [0.0; 3],
+            ],
+            &[[0.0; 3]; 5],
+            h,
+        );
+        let mut blocks = PointBlocks::default();
+        blocks.clear(5);
+        contact.add_blocks(&x0, 4, h, &mut blocks);
+        let b = blocks.to_ball[0];
+        close([b[0], b[1], b[2]], [0.6, 0.0, 0.8], 1e-15, "direction");
+        assert_eq!(b[3], 0.0, "no isotropic part");
+        assert!((b[4] - h * h * 300.0).abs() < 1e-15, "h² k_c: {b:?}");
+        for p in 1..4 {
+            assert_eq!(blocks.to_ball[p], [0.0; 5], "particle {p}");
+        }
+        assert!(blocks.to_ground.iter().all(|g| *g == [0.0; 5]));
+    }
+
+    /// Each `[contact]` number must be finite and >= 0, and the error names the key.
+    #[test]
+    fn contact_values_out_of_range_are_refused_by_name() {
+        assert!(ContactConfig::default().validate().is_ok());
+        let zero = ContactConfig {
+            stiffness: 0.0,
+            activation_distance: 0.0,
+            rest_length: 0.0,
+            ..ContactConfig::default()
+        };
+        assert!(zero.validate().is_ok(), "0 is allowed");
+        for (key, bad) in [
+            (
+                "contact.stiffness",
+                ContactConfig {
+                    stiffness: -1.0,
+                    ..ContactConfig::default()
+                },
+            ),
+            (
+                "contact.activation_distance",
+                ContactConfig {
+                    activation_distance: f64::NAN,
+                    ..ContactConfig::default()
+                },
+            ),
+            (
+                "contact.rest_length",
+                ContactConfig {
+                    rest_length: -0.5,
+                    ..ContactConfig::default()
+                },
+            ),
+        ] {
+            let e = bad.validate().unwrap_err().to_string();
+            assert!(e.contains(key), "{key}: {e}");
+        }
+    }
+}

@@ -56,7 +56,7 @@ use rayon::prelude::*;
 use crate::forces::{ForceList, ForceTerm, PointBlocks};
 use crate::integrate::{zeros3, State};
 use crate::net::Net;
-use crate::par::{chunks6, par_chunks6, CHUNK, PARALLEL_THRESHOLD};
+use crate::par::{chunks6, par_chunks6, parallel, CHUNK};
 use crate::Vec3s;
 
 /// What the implicit integrator needs of the system it steps.
@@ -254,7 +254,7 @@ impl ImplicitEuler {
         let (nx, ny) = (net.nx, net.ny);
         let n = net.len();
         let law = net.law();
-        let parallel = n >= PARALLEL_THRESHOLD;
+        let parallel = parallel(n);
         for (fam, blocks) in net.families.iter().zip(self.blocks.iter_mut()) {
             let (di, dj, rest) = (fam.di, fam.dj, fam.rest_length);
             // Source columns with a far end on the grid: c0..c1 (the only ones alive).
@@ -521,7 +521,7 @@ impl ImplicitEuler {
             let d = [pb[0] - p[0][a], pb[1] - p[1][a], pb[2] - p[2][a]];
             block(&mut bp[a / CHUNK], &to_ball[a], d);
         }
-        let parallel = n >= PARALLEL_THRESHOLD;
+        let parallel = parallel(n);
         let mut ball = [mass[n] * pb[0], mass[n] * pb[1], mass[n] * pb[2]];
         for part in bp.iter() {
             for ax in 0..3 {
@@ -601,7 +601,7 @@ fn dot(u: &Vec3s, w: &Vec3s, partials: &mut [f64]) -> f64 {
         }
         s
     };
-    if len >= PARALLEL_THRESHOLD {
+    if parallel(len) {
         partials[..chunks]
             .par_iter_mut()
             .enumerate()
@@ -652,7 +652,7 @@ fn cg_update(
         }
         [rr, rz]
     };
-    if len >= PARALLEL_THRESHOLD {
+    if parallel(len) {
         partials
             .par_iter_mut()
             .zip(
@@ -704,7 +704,7 @@ fn cg_update(
 /// Element-wise kernels on [`Vec3s`]; each entry is independent, so splitting is free.
 fn zip_map(out: &mut Vec3s, f: impl Fn(usize, usize, &mut f64) + Sync) {
     let n = out[0].len();
-    if n >= PARALLEL_THRESHOLD {
+    if parallel(n) {
         for (ax, o) in out.iter_mut().enumerate() {
             o.par_chunks_mut(CHUNK).enumerate().for_each(|(c, oc)| {
                 oc.iter_mut()

@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::check::{num, positive};
 use crate::error::SceneError;
+use crate::par::parallel;
 use crate::Vec3s;
 
 /// Positions and velocities of a set of particles, as flat arrays per axis.
@@ -86,12 +87,12 @@ impl Scratch {
 /// `y[i] += s * x[i]` on every axis, in parallel for large arrays.
 pub fn axpy(y: &mut Vec3s, s: f64, x: &Vec3s) {
     for (ya, xa) in y.iter_mut().zip(x) {
-        if ya.len() < crate::par::PARALLEL_THRESHOLD {
-            ya.iter_mut().zip(xa).for_each(|(y, x)| *y += s * x);
-        } else {
+        if parallel(ya.len()) {
             ya.par_chunks_mut(crate::par::CHUNK)
                 .zip(xa.par_chunks(crate::par::CHUNK))
                 .for_each(|(yc, xc)| yc.iter_mut().zip(xc).for_each(|(y, x)| *y += s * x));
+        } else {
+            ya.iter_mut().zip(xa).for_each(|(y, x)| *y += s * x);
         }
     }
 }
@@ -99,11 +100,7 @@ pub fn axpy(y: &mut Vec3s, s: f64, x: &Vec3s) {
 /// `out[i] = y[i] + s * x[i]` on every axis.
 pub fn add_scaled(out: &mut Vec3s, y: &Vec3s, s: f64, x: &Vec3s) {
     for ((oa, ya), xa) in out.iter_mut().zip(y).zip(x) {
-        if oa.len() < crate::par::PARALLEL_THRESHOLD {
-            for ((o, y), x) in oa.iter_mut().zip(ya).zip(xa) {
-                *o = y + s * x;
-            }
-        } else {
+        if parallel(oa.len()) {
             oa.par_chunks_mut(crate::par::CHUNK)
                 .zip(ya.par_chunks(crate::par::CHUNK))
                 .zip(xa.par_chunks(crate::par::CHUNK))
@@ -112,6 +109,10 @@ pub fn add_scaled(out: &mut Vec3s, y: &Vec3s, s: f64, x: &Vec3s) {
                         *o = y + s * x;
                     }
                 });
+        } else {
+            for ((o, y), x) in oa.iter_mut().zip(ya).zip(xa) {
+                *o = y + s * x;
+            }
         }
     }
 }

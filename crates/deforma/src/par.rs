@@ -12,6 +12,15 @@ use rayon::prelude::*;
 /// Below this many particles a pass runs on one thread.
 pub const PARALLEL_THRESHOLD: usize = 8192;
 
+/// Whether a pass over `n` particles (or entries) runs in parallel: `n >= PARALLEL_THRESHOLD`.
+/// Every pass gives the same bits either way (tests/determinism.rs), so this decides only how
+/// fast it is: the one place that compares with the threshold.
+#[inline]
+#[must_use]
+pub fn parallel(n: usize) -> bool {
+    n >= PARALLEL_THRESHOLD
+}
+
 /// Entries per chunk of a deterministic reduction.
 pub const CHUNK: usize = 4096;
 

@@ -4,6 +4,7 @@
 use rayon::prelude::*;
 
 use super::*;
+use crate::par::parallel;
 
 /// An upper bound of the largest eigenvalue of the graph Laplacian of `net`'s springs (every
 /// spring weight 1). On the infinite grid the Laplacian of the offsets `o_f = (di, dj)` acts on
@@ -134,7 +135,7 @@ impl GoalSim {
                 a.2.max(b.2),
             )
         };
-        if n >= PARALLEL_THRESHOLD {
+        if parallel(n) {
             (0..n.div_ceil(MONITOR_CHUNK))
                 .into_par_iter()
                 .map(|c| part(c * MONITOR_CHUNK..((c + 1) * MONITOR_CHUNK).min(n)))

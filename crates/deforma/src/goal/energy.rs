@@ -3,6 +3,7 @@
 use rayon::prelude::*;
 
 use super::*;
+use crate::par::parallel;
 
 impl GoalSim {
     /// Kinetic energy of the net's particles.
@@ -11,18 +12,16 @@ impl GoalSim {
         let v = &self.state.v;
         let m = self.net.node_mass;
         let sum = |p: usize| v[0][p] * v[0][p] + v[1][p] * v[1][p] + v[2][p] * v[2][p];
-        let total: f64 = if n < PARALLEL_THRESHOLD {
-            (0..n).map(sum).sum()
-        } else {
-            // Fixed chunks summed in order: the same bits whatever the thread count.
-            let parts: Vec<f64> = (0..n.div_ceil(crate::par::CHUNK))
-                .into_par_iter()
-                .map(|c| {
-                    let chunk = crate::par::CHUNK;
-                    (c * chunk..((c + 1) * chunk).min(n)).map(sum).sum::<f64>()
-                })
-                .collect();
+        // Fixed chunks, each summed in order, then the chunks in order: the same bits on one
+        // thread or many.
+        let chunk = crate::par::CHUNK;
+        let part = |c: usize| (c * chunk..((c + 1) * chunk).min(n)).map(sum).sum::<f64>();
+        let chunks = n.div_ceil(chunk);
+        let total: f64 = if parallel(n) {
+            let parts: Vec<f64> = (0..chunks).into_par_iter().map(part).collect();
             parts.iter().sum()
+        } else {
+            (0..chunks).map(part).sum()
         };
         0.5 * m * total
     }
@@ -107,10 +106,10 @@ impl GoalSim {
             let c = x[2][p] - r[2][p];
             a * a + b * b + c * c
         };
-        let m = if n < PARALLEL_THRESHOLD {
-            (0..n).map(d).fold(0.0, f64::max)
-        } else {
+        let m = if parallel(n) {
             (0..n).into_par_iter().map(d).reduce(|| 0.0, f64::max)
+        } else {
+            (0..n).map(d).fold(0.0, f64::max)
         };
         m.sqrt()
     }

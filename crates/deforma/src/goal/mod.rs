@@ -11,7 +11,7 @@ use crate::integrate::{self, Dynamics, Scratch, State, StiffnessBounds};
 use crate::integrate::{Integrator, Precision, Substeps};
 use crate::net::DampingMode;
 use crate::net::{FusedScratch, Net};
-use crate::par::PARALLEL_THRESHOLD;
+use crate::par::parallel;
 use crate::scene::{Scene, SceneKind};
 use crate::wind::Wind;
 use crate::Vec3s;
@@ -185,10 +185,10 @@ impl Dynamics for GoalDynamics<'_> {
             let scale = |(f, &w): (&mut f64, &f64)| {
                 *f = if w > 0.0 { *f * w + gi } else { 0.0 };
             };
-            if arr.len() < PARALLEL_THRESHOLD {
-                arr.iter_mut().zip(self.inv_mass).for_each(scale);
-            } else {
+            if parallel(arr.len()) {
                 arr.par_iter_mut().zip(self.inv_mass).for_each(scale);
+            } else {
+                arr.iter_mut().zip(self.inv_mass).for_each(scale);
             }
         }
     }

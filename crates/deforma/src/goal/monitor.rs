@@ -4,6 +4,7 @@
 use rayon::prelude::*;
 
 use super::*;
+use crate::par::parallel;
 
 /// Particles per chunk of the monitor pass (fixed: sums in a fixed order).
 pub(super) const MONITOR_CHUNK: usize = crate::par::CHUNK;
@@ -83,7 +84,7 @@ impl GoalSim {
             *out = m;
         };
         let parts = &mut self.monitor_parts;
-        if n >= PARALLEL_THRESHOLD {
+        if parallel(n) {
             parts
                 .par_iter_mut()
                 .enumerate()

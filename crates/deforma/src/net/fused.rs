@@ -24,7 +24,7 @@ use super::sweep::{FusedReport, Up};
 use super::update::{update_row, WriteBack};
 use super::Net;
 use crate::net::DampingMode;
-use crate::par::{chunks6, par_chunks6};
+use crate::par::{chunks6, par_chunks6, parallel};
 use crate::term::ForceTerm;
 use crate::Vec3s;
 
@@ -84,9 +84,7 @@ impl<R: Real> FusedScratch<R> {
     fn fit(&mut self, nx: usize, ny: usize, threads: usize) {
         let band_rows = if self.fixed {
             self.band_rows.min(ny)
-        } else if nx * ny < super::PARALLEL_THRESHOLD || threads <= 1 {
-            ny
-        } else {
+        } else if threads > 1 && parallel(nx * ny) {
             // Each band re-evaluates the springs of the 2 rows below it and copies 4 ghost
             // rows, so few tall bands waste least: up to 4 per thread (so a core that runs
             // slower can hand bands over), each at least 32 rows tall where the grid allows.
@@ -94,6 +92,8 @@ impl<R: Real> FusedScratch<R> {
             // whatever the cut, and the sums are kept per row.
             let per_thread = (ny / (32 * threads)).clamp(1, 4);
             ny.div_ceil(per_thread * threads).max(4).min(ny)
+        } else {
+            ny
         };
         if self.row_sums.len() != ny {
             self.row_sums = vec![[0.0; 7]; ny];
@@ -239,7 +239,7 @@ impl Net {
         let ups = std::mem::take(&mut scratch.ups);
         let chunk = band_rows * nx;
         let bands = scratch.bands.len();
-        let parallel = n >= super::PARALLEL_THRESHOLD;
+        let parallel = parallel(n);
         // Phase 1: copies of the rows each band reads but does not own, before any writes.
         if scratch.bands.len() > 1 {
             let (xs, vs) = (&*x, &*v);

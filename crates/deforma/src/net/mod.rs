@@ -21,6 +21,7 @@ pub use sweep::FusedReport;
 
 use crate::Vec3s;
 
+use crate::par::parallel;
 pub use crate::par::PARALLEL_THRESHOLD;
 
 /// Which kind of spring a family is.
@@ -321,7 +322,13 @@ impl Net {
                 self.gather_row(fam, j, false, x, v, rx, ry, rz);
             }
         };
-        if n < PARALLEL_THRESHOLD {
+        if parallel(n) {
+            fx.par_chunks_mut(nx)
+                .zip(fy.par_chunks_mut(nx))
+                .zip(fz.par_chunks_mut(nx))
+                .enumerate()
+                .for_each(|(j, ((rx, ry), rz))| row(j, rx, ry, rz));
+        } else {
             for (j, ((rx, ry), rz)) in fx
                 .chunks_mut(nx)
                 .zip(fy.chunks_mut(nx))
@@ -330,12 +337,6 @@ impl Net {
             {
                 row(j, rx, ry, rz);
             }
-        } else {
-            fx.par_chunks_mut(nx)
-                .zip(fy.par_chunks_mut(nx))
-                .zip(fz.par_chunks_mut(nx))
-                .enumerate()
-                .for_each(|(j, ((rx, ry), rz))| row(j, rx, ry, rz));
         }
     }
 
@@ -447,7 +448,7 @@ impl Net {
                 }
                 cut
             };
-            if self.len() >= PARALLEL_THRESHOLD {
+            if parallel(self.len()) {
                 let rows: Vec<Vec<(usize, usize)>> = (0..ny).into_par_iter().map(row).collect();
                 out.extend(rows.into_iter().flatten());
             } else {

@@ -9,6 +9,7 @@ use crate::contact::Contact;
 use crate::net::kernel::{spring_row, SpringRow};
 use crate::net::spring::SpringLaw;
 use crate::net::Layout;
+use crate::par::parallel;
 
 /// f32's unit roundoff, 2⁻²⁴.
 const U32: f64 = 5.960464477539063e-8;
@@ -329,7 +330,7 @@ fn the_parallel_banded_sweep_writes_the_f32_state_back_exactly() {
     // 130 × 70: past the flat sweep's size and the parallel threshold, so the bands run on
     // the pool, each writing its own rows back.
     let (net, x, v, w, contact) = setup_nodes(DampingMode::Relative, [130, 70]);
-    assert!(net.len() >= crate::par::PARALLEL_THRESHOLD);
+    assert!(parallel(net.len()));
     let n = net.len();
     let w32: Vec<f32> = w.iter().map(|&m| m as f32).collect();
     let terms = terms(&contact);
