@@ -257,10 +257,10 @@ impl ImplicitEuler {
         let parallel = parallel(n);
         for (fam, blocks) in net.families.iter().zip(self.blocks.iter_mut()) {
             let (di, dj, rest) = (fam.di, fam.dj, fam.rest_length);
-            // Source columns with a far end on the grid: c0..c1 (the only ones alive).
-            let c0 = (-di).max(0) as usize;
-            let c1 = (nx as isize - di).min(nx as isize).max(c0 as isize) as usize;
-            let len = c1 - c0;
+            // Families point along +x, or up with any di ≥ 0 (net/mod.rs), so the sources with
+            // a far end on the grid (the only ones alive) are columns 0..len.
+            debug_assert!(di >= 0, "a family pointing to −x");
+            let len = nx.saturating_sub(di as usize);
             let row = |j: usize, mut out: [&mut [f64]; 6]| {
                 let jb = j as isize + dj;
                 if jb < 0 || jb >= ny as isize || len == 0 {
@@ -270,16 +270,15 @@ impl ImplicitEuler {
                     return;
                 }
                 for o in out.iter_mut() {
-                    o[..c0].fill(0.0);
-                    o[c1..].fill(0.0);
+                    o[len..].fill(0.0);
                 }
-                // The source ends a (columns c0..c1 of row j) and far ends b, contiguous.
-                let (a0, b0) = (j * nx + c0, jb as usize * nx + (c0 as isize + di) as usize);
+                // The source ends a (columns 0..len of row j) and far ends b, contiguous.
+                let (a0, b0) = (j * nx, jb as usize * nx + di as usize);
                 let xa: [&[f64]; 3] = std::array::from_fn(|k| &x[k][a0..a0 + len]);
                 let xb: [&[f64]; 3] = std::array::from_fn(|k| &x[k][b0..b0 + len]);
                 // A row without a cut spring needs no look at the alive bits.
                 let intact = fam.row_intact(j);
-                let [o0, o1, o2, o3, o4, o5] = out.map(|o| &mut o[c0..c1]);
+                let [o0, o1, o2, o3, o4, o5] = out.map(|o| &mut o[..len]);
                 for t in 0..len {
                     let d = [
                         xb[0][t] - xa[0][t],
@@ -287,7 +286,7 @@ impl ImplicitEuler {
                         xb[2][t] - xa[2][t],
                     ];
                     let mut o = law.jacobian_block(d, rest, h);
-                    if !intact && !fam.is_alive(c0 + t, j) {
+                    if !intact && !fam.is_alive(t, j) {
                         o = [0.0; 6];
                     }
                     [o0[t], o1[t], o2[t], o3[t], o4[t], o5[t]] = o;
@@ -746,18 +745,25 @@ mod tests {
     use crate::net::{Layout, NetConfig, Pinned};
 
     /// A net with every family, broken springs, pinned corners and contact springs pushing on
-    /// the ball (whose row sums them all), bent so that no two springs share a direction: the
-    /// net, positions (the ball last), inverse masses and force list.
+    /// the ball (whose row sums them all), bent so that no two springs share a direction, and
+    /// wider than the preconditioner's pieces of 64 columns: the net, positions (the ball
+    /// last), inverse masses and force list.
     fn bent_net() -> (Net, Vec3s, Vec<f64>, ForceList) {
         let cfg = NetConfig {
-            nodes: [7, 6],
+            nodes: [67, 5],
             spacing: [2.0, 1.5],
             layout: Layout::StructuralShearBend,
             pinned: Pinned::Corners,
             ..NetConfig::default()
         };
         let mut net = Net::new(&cfg);
-        for (f, (i, j)) in [(0, (2, 3)), (3, (4, 2)), (4, (1, 1)), (5, (6, 0))] {
+        for (f, (i, j)) in [
+            (0, (2, 3)),
+            (3, (4, 2)),
+            (4, (1, 1)),
+            (5, (6, 0)),
+            (2, (65, 1)),
+        ] {
             net.families[f].cut(i, j);
         }
         let n = net.len();

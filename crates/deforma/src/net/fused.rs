@@ -84,16 +84,8 @@ impl<R: Real> FusedScratch<R> {
     fn fit(&mut self, nx: usize, ny: usize, threads: usize) {
         let band_rows = if self.fixed {
             self.band_rows.min(ny)
-        } else if threads > 1 && parallel(nx * ny) {
-            // Each band re-evaluates the springs of the 2 rows below it and copies 4 ghost
-            // rows, so few tall bands waste least: up to 4 per thread (so a core that runs
-            // slower can hand bands over), each at least 32 rows tall where the grid allows.
-            // The cut changes no result: every particle's force is summed in the same order
-            // whatever the cut, and the sums are kept per row.
-            let per_thread = (ny / (32 * threads)).clamp(1, 4);
-            ny.div_ceil(per_thread * threads).max(4).min(ny)
         } else {
-            ny
+            band_rows_for(nx, ny, threads)
         };
         if self.row_sums.len() != ny {
             self.row_sums = vec![[0.0; 7]; ny];
@@ -121,6 +113,22 @@ impl<R: Real> FusedScratch<R> {
         self.ghosts = (0..self.bands.len())
             .map(|_| std::array::from_fn(|_| vec![R::ZERO; 4 * nx]))
             .collect();
+    }
+}
+
+/// The rows of a band of the sweep, for an nx × ny net and `threads` threads: the whole net on
+/// one thread or below [`parallel`]'s threshold. Each band re-evaluates the springs of the 2
+/// rows below it and copies 4 ghost rows, so few tall bands waste least: up to 4 per thread
+/// (so a core that runs slower can hand bands over), each at least 32 rows tall where the grid
+/// allows. The cut changes no result (every particle's force is summed in the same order
+/// whatever the cut, and the sums are kept per row: `fused_tests` checks every cut), so this
+/// decides only the speed.
+fn band_rows_for(nx: usize, ny: usize, threads: usize) -> usize {
+    if threads > 1 && parallel(nx * ny) {
+        let per_thread = (ny / (32 * threads)).clamp(1, 4);
+        ny.div_ceil(per_thread * threads).max(4).min(ny)
+    } else {
+        ny
     }
 }
 
