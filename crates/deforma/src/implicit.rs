@@ -259,7 +259,7 @@ impl ImplicitEuler {
             let (di, dj, rest) = (fam.di, fam.dj, fam.rest_length);
             // Families point along +x, or up with any di ≥ 0 (net/mod.rs), so the sources with
             // a far end on the grid (the only ones alive) are columns 0..len.
-            debug_assert!(di >= 0, "a family pointing to −x");
+            assert!(di >= 0, "a family pointing to −x");
             let len = nx.saturating_sub(di as usize);
             let row = |j: usize, mut out: [&mut [f64]; 6]| {
                 let jb = j as isize + dj;
