@@ -795,19 +795,24 @@ mod tests {
         (net, x, inv_mass, forces)
     }
 
+    /// The implicit system of [`bent_net`]'s pieces, CG to 1e-10.
+    fn system<'a>(net: &'a Net, forces: &'a ForceList, inv_mass: &'a [f64]) -> ImplicitSystem<'a> {
+        ImplicitSystem {
+            net,
+            forces,
+            inv_mass,
+            tolerance: 1e-10,
+            max_iterations: 100,
+        }
+    }
+
     /// The Jacobi preconditioner is 1 / diag(A), each diagonal entry measured independently
     /// as e_iᵀ A e_i through the product, on [`bent_net`].
     #[test]
     fn the_preconditioner_is_the_inverse_diagonal_of_the_product() {
         let (net, x, inv_mass, forces) = bent_net();
         let n = net.len();
-        let sys = ImplicitSystem {
-            net: &net,
-            forces: &forces,
-            inv_mass: &inv_mass,
-            tolerance: 1e-10,
-            max_iterations: 100,
-        };
+        let sys = system(&net, &forces, &inv_mass);
         let mut ie = ImplicitEuler::new(n + 1);
         ie.prepare(&sys, &x, 1e-2);
         assert!(!ie.active.is_empty(), "the test should make contact blocks");
@@ -835,13 +840,7 @@ mod tests {
     fn the_assembly_gives_the_elastic_spring_forces() {
         let (net, x, inv_mass, forces) = bent_net();
         let n = net.len();
-        let sys = ImplicitSystem {
-            net: &net,
-            forces: &forces,
-            inv_mass: &inv_mass,
-            tolerance: 1e-10,
-            max_iterations: 100,
-        };
+        let sys = system(&net, &forces, &inv_mass);
         let mut ie = ImplicitEuler::new(n + 1);
         ie.prepare(&sys, &x, 1e-2);
         let mut want = zeros3(n + 1);
@@ -849,21 +848,12 @@ mod tests {
         // Every particle's sum is bounded by the sum of every spring's |tension|.
         let law = net.law();
         let mut scale = 0.0;
-        for fam in &net.families {
-            for j in 0..net.ny {
-                for i in 0..net.nx {
-                    if fam.is_alive(i, j) {
-                        let b = (j as isize + fam.dj) as usize * net.nx
-                            + (i as isize + fam.di) as usize;
-                        let a = j * net.nx + i;
-                        let d = [0, 1, 2].map(|k| x[k][b] - x[k][a]);
-                        scale += law
-                            .tension(crate::net::spring::length(d), fam.rest_length)
-                            .abs();
-                    }
-                }
-            }
-        }
+        net.for_each_spring(|a, b, fam| {
+            let d = [0, 1, 2].map(|k| x[k][b] - x[k][a]);
+            scale += law
+                .tension(crate::net::spring::length(d), fam.rest_length)
+                .abs();
+        });
         assert!(scale > 1.0, "the net should be stretched: {scale}");
         let tol = 64.0 * f64::EPSILON * scale;
         for ax in 0..3 {
