@@ -335,26 +335,22 @@ impl ImplicitEuler {
                     f[..w].fill(0.0);
                 }
                 for (fam, fb) in net.families.iter().zip(blocks) {
-                    let (di, dj) = (fam.di, fam.dj);
-                    let c0 = (-di).max(0) as usize;
-                    let c1 = (nx as isize - di).min(nx as isize).max(0) as usize;
+                    // Sources in columns 0..nx − di (di ≥ 0: `assemble`), far ends di...
+                    let (di, dj) = (fam.di as usize, fam.dj);
+                    let springs = nx.saturating_sub(di);
                     for (end, source) in [(j as isize + dj, true), (j as isize - dj, false)] {
-                        if end < 0 || end >= ny as isize || c0 >= c1 {
+                        if end < 0 || end >= ny as isize {
                             continue;
                         }
-                        // Columns of this row in the piece with such a spring, and where its
-                        // block is (the source end's).
-                        let (ca, shift) = if source {
-                            (c0, 0isize)
-                        } else {
-                            ((c0 as isize + di) as usize, -di)
-                        };
-                        let (lo, hi) = (ca.max(s0), (ca + (c1 - c0)).min(s1));
+                        // Columns of this row in the piece with such a spring (from ca), and
+                        // where its block is (the source end's).
+                        let ca = if source { 0 } else { di };
+                        let (lo, hi) = (ca.max(s0), (ca + springs).min(s1));
                         if lo >= hi {
                             continue;
                         }
                         let row_b = if source { base } else { end as usize * nx };
-                        let src = (row_b as isize + lo as isize + shift) as usize;
+                        let src = row_b + lo - ca;
                         let len = hi - lo;
                         let [u0, u1, u2, ci, cu, e] =
                             std::array::from_fn(|k| &fb[k][src..src + len]);
@@ -450,26 +446,24 @@ impl ImplicitEuler {
             }
             let [ox, oy, oz] = o;
             for (fam, fb) in net.families.iter().zip(blocks) {
-                let (di, dj) = (fam.di, fam.dj);
-                // Source columns with a far end on the grid: c0..c1, far ends c0 + di...
-                let c0 = (-di).max(0) as usize;
-                let c1 = (nx as isize - di).min(nx as isize).max(0) as usize;
-                if c0 >= c1 {
+                // Source columns with a far end on the grid: 0..nx − di (di ≥ 0: `assemble`),
+                // far ends di...
+                let (di, dj) = (fam.di as usize, fam.dj);
+                let len = nx.saturating_sub(di);
+                if len == 0 {
                     continue;
                 }
-                let len = c1 - c0;
-                let far = |c: usize| (c as isize + di) as usize;
-                for (end, other) in [(j as isize + dj, 1isize), (j as isize - dj, -1)] {
+                for (end, source) in [(j as isize + dj, true), (j as isize - dj, false)] {
                     if end < 0 || end >= ny as isize {
                         continue;
                     }
                     let end = end as usize;
                     // This row's particles a (columns ca..) and the other ends q (columns
                     // cq..); the block is the source end's.
-                    let (ca, cq, src) = if other == 1 {
-                        (c0, far(c0), base + c0)
+                    let (ca, cq, src) = if source {
+                        (0, di, base)
                     } else {
-                        (far(c0), c0, end * nx + c0)
+                        (di, 0, end * nx)
                     };
                     let (a0, q0) = (base + ca, end * nx + cq);
                     let pa = [

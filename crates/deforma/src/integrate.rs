@@ -246,24 +246,12 @@ pub fn stable_step(integrator: Integrator, b: &StiffnessBounds) -> f64 {
     let (w2, g) = (b.omega2.max(0.0), b.gamma.max(0.0));
     match integrator {
         Integrator::ImplicitEuler => f64::INFINITY,
-        Integrator::SymplecticEuler => {
-            let den = g + (g * g + 4.0 * w2).sqrt();
-            if den > 0.0 {
-                4.0 / den
-            } else {
-                f64::INFINITY
-            }
-        }
-        Integrator::Rk4 => {
-            let m = w2.sqrt().max(g);
-            if m > 0.0 {
-                2.5 / m
-            } else {
-                f64::INFINITY
-            }
-        }
+        // w2 and g are ≥ +0 (NaN too becomes 0), so each denominator is ≥ +0 and a bound with
+        // nothing to limit it (a denominator of +0) comes out +∞ from the division itself.
+        Integrator::SymplecticEuler => 4.0 / (g + (g * g + 4.0 * w2).sqrt()),
+        Integrator::Rk4 => 2.5 / w2.sqrt().max(g),
         Integrator::ExplicitEuler => {
-            let over = if g > 0.0 { 2.0 / g } else { f64::INFINITY };
+            let over = 2.0 / g;
             if w2 <= 0.0 {
                 return over;
             }
@@ -645,5 +633,131 @@ mod tests {
             auto_substeps(Integrator::ExplicitEuler, 1.0, &tiny),
             MAX_AUTO_SUBSTEPS
         );
+    }
+
+    #[test]
+    fn the_names_are_the_scene_file_spellings() {
+        // Each name, written into `[sim]`, reads back as the value it names (the bench's JSON
+        // and the error messages print these names for users to paste into a scene).
+        for p in [Precision::F64, Precision::F32] {
+            let sim: SimConfig = toml::from_str(&format!("precision = \"{}\"", p.name())).unwrap();
+            assert_eq!(sim.precision, p);
+        }
+        for i in Integrator::ALL {
+            let sim: SimConfig = toml::from_str(&format!("integrator = \"{}\"", i.name())).unwrap();
+            assert_eq!(sim.integrator, i);
+        }
+    }
+
+    #[test]
+    fn a_system_with_nothing_stiff_has_no_step_limit() {
+        // No stiffness and no damping (a free particle, a net without springs): every
+        // integrator's bound is +∞. Explicit Euler with damping only is over-damped: 2/γ.
+        let free = StiffnessBounds {
+            omega2: 0.0,
+            gamma: 0.0,
+            min_damping_ratio: 0.0,
+            horizon: 1.0,
+        };
+        for i in Integrator::ALL {
+            assert_eq!(stable_step(i, &free), f64::INFINITY, "{}", i.name());
+        }
+        let damped = StiffnessBounds { gamma: 8.0, ..free };
+        assert_eq!(stable_step(Integrator::ExplicitEuler, &damped), 0.25);
+        assert_eq!(stable_step(Integrator::Rk4, &damped), 2.5 / 8.0);
+        assert_eq!(
+            stable_step(Integrator::SymplecticEuler, &damped),
+            4.0 / 16.0
+        );
+    }
+
+    #[test]
+    fn a_state_of_no_particles_is_empty() {
+        assert!(State::zeros(0).is_empty());
+        assert!(!State::zeros(3).is_empty());
+        assert_eq!(State::zeros(3).len(), 3);
+    }
+
+    /// Independent damped oscillators a = −ω² x − γ v, particle p and axis k with its own ω², γ.
+    struct Oscillators;
+
+    fn coefficients(p: usize, k: usize) -> (f64, f64) {
+        (
+            1.0 + (p % 7) as f64 + 10.0 * k as f64,
+            0.1 * (p % 5) as f64 + k as f64,
+        )
+    }
+
+    impl Dynamics for Oscillators {
+        fn accelerations(&mut self, s: &State, a: &mut Vec3s) {
+            for (k, ak) in a.iter_mut().enumerate() {
+                for (p, ap) in ak.iter_mut().enumerate() {
+                    let (w2, g) = coefficients(p, k);
+                    *ap = -w2 * s.x[k][p] - g * s.v[k][p];
+                }
+            }
+        }
+    }
+
+    /// One step of `integrator` on y = (x, v), y' = A y with A = [[0, 1], [−ω², −γ]], in
+    /// closed form: explicit Euler (I + hA) y; symplectic Euler v' = v + h a(x, v),
+    /// x' = x + h v'; RK4 (I + hA + (hA)²/2 + (hA)³/6 + (hA)⁴/24) y.
+    fn one_step(integrator: Integrator, w2: f64, g: f64, h: f64, y: [f64; 2]) -> [f64; 2] {
+        let a = |y: [f64; 2]| [y[1], -w2 * y[0] - g * y[1]];
+        match integrator {
+            Integrator::ExplicitEuler => {
+                let d = a(y);
+                [y[0] + h * d[0], y[1] + h * d[1]]
+            }
+            Integrator::SymplecticEuler | Integrator::ImplicitEuler => {
+                let v = y[1] + h * a(y)[1];
+                [y[0] + h * v, v]
+            }
+            Integrator::Rk4 => {
+                let (mut term, mut sum) = (y, y);
+                for k in 1..=4 {
+                    let d = a(term);
+                    term = [h * d[0] / k as f64, h * d[1] / k as f64];
+                    sum = [sum[0] + term[0], sum[1] + term[1]];
+                }
+                sum
+            }
+        }
+    }
+
+    #[test]
+    fn each_explicit_step_is_its_scheme_in_closed_form() {
+        // 10 000 particles (past the parallel threshold) and then 3 (the sequential path, and
+        // RK4's buffers remade for the new size), every particle and axis its own oscillator.
+        let h = 0.01;
+        let mut scratch = Scratch::default();
+        for n in [10_000, 3] {
+            for integrator in Integrator::ALL {
+                let mut s = State::zeros(n);
+                for k in 0..3 {
+                    for p in 0..n {
+                        s.x[k][p] = 1.0 + 0.1 * k as f64 - 0.001 * p as f64;
+                        s.v[k][p] = 0.5 - 0.2 * k as f64 + 0.002 * (p % 11) as f64;
+                    }
+                }
+                let before = s.clone();
+                step(integrator, &mut s, h, &mut scratch, &mut Oscillators);
+                for k in 0..3 {
+                    for p in 0..n {
+                        let (w2, g) = coefficients(p, k);
+                        let want = one_step(integrator, w2, g, h, [before.x[k][p], before.v[k][p]]);
+                        // The same operations up to their grouping (RK4's stages sum the
+                        // increments in another order): a few ulps of the state.
+                        for (got, want) in [s.x[k][p], s.v[k][p]].into_iter().zip(want) {
+                            assert!(
+                                (got - want).abs() <= 1e-14 * (1.0 + want.abs()),
+                                "{} n {n} particle {p} axis {k}: {got} against {want}",
+                                integrator.name()
+                            );
+                        }
+                    }
+                }
+            }
+        }
     }
 }
