@@ -760,4 +760,62 @@ mod tests {
             }
         }
     }
+
+    /// The key a `[sim]` refuses, or None when it is accepted.
+    fn refused(sim: SimConfig) -> Option<String> {
+        match sim.validate() {
+            Ok(()) => None,
+            Err(SceneError::Invalid { key, .. }) => Some(key),
+            Err(e) => panic!("not an out-of-range error: {e}"),
+        }
+    }
+
+    #[test]
+    fn sim_values_are_checked_at_their_bounds() {
+        let ok = SimConfig::default();
+        assert_eq!(refused(ok.clone()), None);
+        let with = |f: &dyn Fn(&mut SimConfig)| {
+            let mut s = ok.clone();
+            f(&mut s);
+            refused(s)
+        };
+        let sim = |k: &str| Some(k.to_string());
+        assert_eq!(with(&|s| s.dt = 0.0), sim("sim.dt"));
+        assert_eq!(with(&|s| s.duration = -1e-9), sim("sim.duration"));
+        assert_eq!(with(&|s| s.duration = f64::INFINITY), sim("sim.duration"));
+        // A run of one step, and none: sim.duration rounds to a whole number of steps.
+        assert_eq!(with(&|s| s.duration = s.dt), None);
+        assert_eq!(with(&|s| s.duration = 0.6 * s.dt), None);
+        assert_eq!(with(&|s| s.duration = 0.4 * s.dt), sim("sim.dt"));
+        assert_eq!(with(&|s| s.duration = 0.0), None);
+        // At most MAX_STEPS steps.
+        assert_eq!(with(&|s| s.duration = MAX_STEPS as f64 * s.dt), None);
+        assert_eq!(
+            with(&|s| s.duration = (MAX_STEPS + 1) as f64 * s.dt),
+            sim("sim.duration")
+        );
+        assert_eq!(with(&|s| s.cg_tolerance = 0.0), sim("sim.cg_tolerance"));
+        assert_eq!(
+            with(&|s| s.cg_max_iterations = 0),
+            sim("sim.cg_max_iterations")
+        );
+        assert_eq!(with(&|s| s.cg_max_iterations = 1), None);
+        for i in Integrator::ALL {
+            let f32_with = with(&|s| {
+                s.precision = Precision::F32;
+                s.integrator = i;
+            });
+            let want = (i != Integrator::SymplecticEuler).then(|| "sim.precision".to_string());
+            assert_eq!(f32_with, want, "{}", i.name());
+        }
+        for (k, accepted) in [(0, false), (1, true), (MAX_AUTO_SUBSTEPS, true)] {
+            let got = with(&|s| s.substeps = Substeps::Fixed(k));
+            assert_eq!(got.is_none(), accepted, "sim.substeps = {k}");
+        }
+        assert_eq!(
+            with(&|s| s.substeps = Substeps::Fixed(MAX_AUTO_SUBSTEPS + 1)),
+            sim("sim.substeps")
+        );
+        assert_eq!(with(&|s| s.substeps = Substeps::Auto), None);
+    }
 }

@@ -219,3 +219,239 @@ pub fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
     );
     [p[1], p[2], p[3]]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Water whose surface is the plane y = level + slope x (no horizontal motion), flowing
+    /// at `current` everywhere.
+    struct Plane {
+        level: f64,
+        slope: f64,
+        current: [f64; 3],
+    }
+
+    impl Surface for Plane {
+        fn displacement(&self, x: f64, _z: f64, _t: f64) -> [f64; 3] {
+            [0.0, self.level + self.slope * x, 0.0]
+        }
+        fn velocity(&self, _x: f64, _z: f64, _t: f64) -> [f64; 3] {
+            self.current
+        }
+        fn partials(&self, _x: f64, _z: f64, _t: f64) -> ([f64; 3], [f64; 3]) {
+            ([1.0, self.slope, 0.0], [0.0, 0.0, 1.0])
+        }
+        fn amplitude_sum(&self) -> f64 {
+            0.0
+        }
+        fn reach(&self) -> f64 {
+            0.0
+        }
+        fn has_horizontal(&self) -> bool {
+            false
+        }
+    }
+
+    const G: [f64; 3] = [0.0, -981.0, 0.0];
+
+    fn ball(density_ratio: f64) -> FloatingBall {
+        let cfg = BallConfig {
+            radius: 2.0,
+            density: Some(density_ratio * 1.5),
+            water_density: 1.5,
+            drag: Some(3.0),
+            mode: BallMode::Buoyant,
+            position: [1.0, 0.0, -2.0],
+            ..BallConfig::default()
+        };
+        FloatingBall::from_config(&cfg)
+    }
+
+    #[test]
+    fn the_density_is_given_or_comes_from_the_mass_or_is_a_tenth_of_the_waters() {
+        let r: f64 = 2.0;
+        let volume = 4.0 / 3.0 * PI * r.powi(3);
+        let cfg = BallConfig {
+            radius: r,
+            water_density: 1.5,
+            ..BallConfig::default()
+        };
+        let of = |mass, density| {
+            FloatingBall::density_of(&BallConfig {
+                mass,
+                density,
+                ..cfg.clone()
+            })
+        };
+        assert_eq!(of(None, None), DEFAULT_DENSITY_RATIO * 1.5);
+        assert!((of(Some(6.0), None) - 6.0 / volume).abs() < 1e-15);
+        assert_eq!(of(Some(6.0), Some(0.7)), 0.7);
+        let b = FloatingBall::from_config(&BallConfig {
+            mass: Some(6.0),
+            ..cfg.clone()
+        });
+        assert!((b.mass - 6.0).abs() < 1e-12 && (b.density() - 6.0 / volume).abs() < 1e-15);
+        assert!((b.volume() - volume).abs() < 1e-12);
+        // Afloat at rest, the water displaced weighs what the ball does.
+        let cap = cap_volume(r, r - b.float_offset);
+        assert!((cap * 1.5 / b.mass - 1.0).abs() < 1e-12);
+        assert_eq!(b.anchor, [cfg.position[0], cfg.position[2]]);
+    }
+
+    #[test]
+    fn the_submerged_cap_is_the_sphere_below_the_tangent_plane() {
+        // Against counting the points of a fine grid inside the sphere and below a tilted
+        // plane (an independent measure of the same volume; the grid's error at 160 cells a
+        // diameter is under 1 %).
+        let b = FloatingBall {
+            position: [0.3, 1.1, -0.4],
+            ..ball(0.5)
+        };
+        let r = b.radius;
+        let n = {
+            let v = [-0.3f64, 1.0, 0.2];
+            let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            [v[0] / l, v[1] / l, v[2] / l]
+        };
+        for p in [[0.0, 0.5, 0.0], [0.0, 2.0, 0.0], [0.0, -0.5, 0.0]] {
+            let exact = b.submerged_volume(p, n);
+            let cells = 160;
+            let step = 2.0 * r / cells as f64;
+            let mut inside = 0usize;
+            for i in 0..cells {
+                for j in 0..cells {
+                    for k in 0..cells {
+                        let q = [i, j, k].map(|c| -r + (c as f64 + 0.5) * step);
+                        if q[0] * q[0] + q[1] * q[1] + q[2] * q[2] > r * r {
+                            continue;
+                        }
+                        let w = [0, 1, 2].map(|a| b.position[a] + q[a] - p[a]);
+                        if w[0] * n[0] + w[1] * n[1] + w[2] * n[2] < 0.0 {
+                            inside += 1;
+                        }
+                    }
+                }
+            }
+            let counted = inside as f64 * step.powi(3);
+            assert!(
+                (counted - exact).abs() <= 0.01 * b.volume(),
+                "plane through {p:?}: {exact} against {counted} counted"
+            );
+        }
+    }
+
+    #[test]
+    fn archimedes_gravity_and_drag_relative_to_the_water() {
+        let current = [4.0, 0.5, -2.0];
+        let still = Plane {
+            level: 0.0,
+            slope: 0.0,
+            current,
+        };
+        for ratio in [0.1, 0.5, 0.9] {
+            let mut b = ball(ratio);
+            let velocity = [1.0, -3.0, 2.0];
+            b.velocity = velocity;
+            // Afloat at its draft: buoyancy holds gravity, drag at the rate `drag` (the water
+            // displaced is the ball's mass) pulls v toward the water's.
+            b.position[1] = b.float_offset;
+            let a = b.acceleration(&still, 0.0, G);
+            for k in 0..3 {
+                let want = -b.drag * (velocity[k] - current[k]);
+                assert!((a[k] - want).abs() < 1e-9, "ratio {ratio} axis {k}: {a:?}");
+            }
+            // Out of the water: gravity alone, whatever the relative velocity.
+            b.position[1] = b.radius + 1e-9;
+            assert_eq!(b.acceleration(&still, 0.0, G), [0.0, G[1], 0.0]);
+            // Under it: gravity less the whole sphere's buoyancy, drag at drag · ρ_w / ρ.
+            b.position[1] = -b.radius - 1e-9;
+            let a = b.acceleration(&still, 0.0, G);
+            let lift = 1.0 / ratio;
+            for k in 0..3 {
+                let want = G[k] * (1.0 - lift) - b.drag * lift * (velocity[k] - current[k]);
+                assert!(
+                    (a[k] - want).abs() < 1e-9 * (1.0 + want.abs()),
+                    "{k}: {a:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn on_a_slope_the_cap_is_under_the_tangent_plane() {
+        // The surface point under the centre and its normal (−s, 1, 0)/√(1 + s²): the depth of
+        // the cap is r − the centre's distance from that plane.
+        let slope = 0.5;
+        let sea = Plane {
+            level: 0.2,
+            slope,
+            current: [0.0; 3],
+        };
+        let b = FloatingBall {
+            position: [1.0, 1.0, -2.0],
+            ..ball(0.5)
+        };
+        let s = sample_surface(&sea, b.position[0], b.position[2], 0.0);
+        let under = 0.2 + slope * b.position[0];
+        assert!((s.point[1] - under).abs() < 1e-15);
+        let distance = (b.position[1] - under) / (1.0 + slope * slope).sqrt();
+        let want = cap_volume(b.radius, b.radius - distance);
+        assert!((b.submerged_volume(s.point, s.normal) - want).abs() < 1e-12 * b.volume());
+    }
+
+    #[test]
+    fn a_buoyant_step_is_symplectic_euler_and_rolls_by_the_travel() {
+        let sea = Plane {
+            level: -100.0,
+            slope: 0.0,
+            current: [0.0; 3],
+        };
+        let mut b = ball(0.5);
+        b.position = [0.0, 5.0, 0.0];
+        b.velocity = [2.0, 1.0, 0.0];
+        let h = 0.01;
+        b.step_buoyant(&sea, 0.0, h, G);
+        // In the air: v += h g, then x += h v (the new velocity).
+        let v = [2.0, 1.0 + h * G[1], 0.0];
+        assert_eq!(b.velocity, v);
+        let x = [h * v[0], 5.0 + h * v[1], 0.0];
+        for k in 0..3 {
+            assert!(
+                (b.position[k] - x[k]).abs() < 1e-15,
+                "{k}: {:?}",
+                b.position
+            );
+        }
+        // Rolled along +x by the horizontal travel h v_x: about −z by h v_x / r.
+        let angle = h * v[0] / b.radius;
+        let want = [(0.5 * angle).cos(), 0.0, 0.0, -(0.5 * angle).sin()];
+        for k in 0..4 {
+            assert!((b.rotation[k] - want[k]).abs() < 1e-15, "{:?}", b.rotation);
+        }
+    }
+
+    #[test]
+    fn rotate_turns_a_vector_as_rodrigues_does() {
+        // q for angle θ about unit axis a rotates v to v cos θ + (a × v) sin θ + a (a·v)(1 − cos θ).
+        let (th, a) = (0.7f64, [2.0f64 / 3.0, -1.0 / 3.0, 2.0 / 3.0]);
+        let q = [
+            (0.5 * th).cos(),
+            a[0] * (0.5 * th).sin(),
+            a[1] * (0.5 * th).sin(),
+            a[2] * (0.5 * th).sin(),
+        ];
+        let v = [0.3, -1.2, 2.5];
+        let cross = [
+            a[1] * v[2] - a[2] * v[1],
+            a[2] * v[0] - a[0] * v[2],
+            a[0] * v[1] - a[1] * v[0],
+        ];
+        let dot = a[0] * v[0] + a[1] * v[1] + a[2] * v[2];
+        let got = rotate(q, v);
+        for k in 0..3 {
+            let want = v[k] * th.cos() + cross[k] * th.sin() + a[k] * dot * (1.0 - th.cos());
+            assert!((got[k] - want).abs() < 1e-14, "{k}: {got:?}");
+        }
+    }
+}
