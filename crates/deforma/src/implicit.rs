@@ -342,15 +342,18 @@ impl ImplicitEuler {
                         if end < 0 || end >= ny as isize {
                             continue;
                         }
-                        // Columns of this row in the piece with such a spring (from ca), and
-                        // where its block is (the source end's).
-                        let ca = if source { 0 } else { di };
-                        let (lo, hi) = (ca.max(s0), (ca + springs).min(s1));
+                        // Columns lo..hi of this row in the piece with such a spring, and
+                        // where their blocks start (the source end's): as sources, columns
+                        // 0..nx − di; as far ends, di..nx (of sources di columns back).
+                        let (lo, hi, src) = if source {
+                            (s0, springs.min(s1), base + s0)
+                        } else {
+                            let lo = di.max(s0);
+                            (lo, s1, end as usize * nx + lo - di)
+                        };
                         if lo >= hi {
                             continue;
                         }
-                        let row_b = if source { base } else { end as usize * nx };
-                        let src = row_b + lo - ca;
                         let len = hi - lo;
                         let [u0, u1, u2, ci, cu, e] =
                             std::array::from_fn(|k| &fb[k][src..src + len]);
