@@ -265,11 +265,13 @@ pub fn stable_step(integrator: Integrator, b: &StiffnessBounds) -> f64 {
 /// keep each sub-step at or below [`AUTO_SAFETY`] × [`stable_step`], at least 1 and at most
 /// [`MAX_AUTO_SUBSTEPS`].
 pub fn auto_substeps(integrator: Integrator, dt: f64, b: &StiffnessBounds) -> u32 {
+    // h ≥ 0 ([`stable_step`]): +∞ where nothing limits the step.
     let h = AUTO_SAFETY * stable_step(integrator, b);
-    if !h.is_finite() || h >= dt {
+    if h >= dt {
         return 1;
     }
-    if h <= 0.0 || !h.is_normal() {
+    if !h.is_normal() {
+        // 0 or subnormal (or NaN, which `stable_step` never gives): as many as allowed.
         return MAX_AUTO_SUBSTEPS;
     }
     let k = (dt / h).ceil();
@@ -817,5 +819,35 @@ mod tests {
             sim("sim.substeps")
         );
         assert_eq!(with(&|s| s.substeps = Substeps::Auto), None);
+    }
+
+    #[test]
+    fn substeps_read_a_count_or_auto_and_write_back_the_same() {
+        let read = |v: toml::Value| Substeps::try_from(v);
+        assert_eq!(read(toml::Value::String("auto".into())), Ok(Substeps::Auto));
+        for n in [1, 7, MAX_AUTO_SUBSTEPS] {
+            let s = read(toml::Value::Integer(n as i64));
+            assert_eq!(s, Ok(Substeps::Fixed(n)));
+            assert_eq!(
+                toml::Value::from(s.unwrap()),
+                toml::Value::Integer(n as i64)
+            );
+        }
+        assert_eq!(
+            toml::Value::from(Substeps::Auto),
+            toml::Value::String("auto".into())
+        );
+        for bad in [
+            toml::Value::Integer(0),
+            toml::Value::Integer(MAX_AUTO_SUBSTEPS as i64 + 1),
+            toml::Value::String("often".into()),
+            toml::Value::Float(2.0),
+        ] {
+            let err = read(bad.clone()).unwrap_err();
+            assert!(
+                err.contains("1..=1000000") && err.contains("auto"),
+                "{bad}: {err}"
+            );
+        }
     }
 }
