@@ -850,4 +850,28 @@ mod tests {
             );
         }
     }
+
+    #[test]
+    fn explicit_euler_on_undamped_modes_gains_at_most_five_percent_over_the_horizon() {
+        // Undamped, explicit Euler multiplies a mode's energy by |1 + i h ω|² = 1 + h²ω² a
+        // step: over the horizon T, by (1 + h²ω²)^(T/h). At the bound that is at most
+        // EXPLICIT_EULER_GROWTH (and close to it); 10 % longer steps exceed it.
+        for (w2, horizon) in [(1.0e4, 2.0), (250.0, 0.5), (4.0e6, 3.0)] {
+            let b = StiffnessBounds {
+                omega2: w2,
+                gamma: 0.0,
+                min_damping_ratio: 0.0,
+                horizon,
+            };
+            let gain = |h: f64| (1.0 + h * h * w2).powf(horizon / h);
+            let h = stable_step(Integrator::ExplicitEuler, &b);
+            assert!(
+                gain(h) <= EXPLICIT_EULER_GROWTH,
+                "{w2} {horizon}: {}",
+                gain(h)
+            );
+            assert!(gain(h) > 1.0 + 0.99 * (EXPLICIT_EULER_GROWTH - 1.0));
+            assert!(gain(1.1 * h) > EXPLICIT_EULER_GROWTH);
+        }
+    }
 }
