@@ -431,9 +431,20 @@ mod tests {
         }
     }
 
+    /// Rodrigues' formula: v turned by θ about unit axis a is
+    /// v cos θ + (a × v) sin θ + a (a·v)(1 − cos θ).
+    fn rodrigues(a: [f64; 3], th: f64, v: [f64; 3]) -> [f64; 3] {
+        let cross = [
+            a[1] * v[2] - a[2] * v[1],
+            a[2] * v[0] - a[0] * v[2],
+            a[0] * v[1] - a[1] * v[0],
+        ];
+        let dot = a[0] * v[0] + a[1] * v[1] + a[2] * v[2];
+        [0, 1, 2].map(|k| v[k] * th.cos() + cross[k] * th.sin() + a[k] * dot * (1.0 - th.cos()))
+    }
+
     #[test]
     fn rotate_turns_a_vector_as_rodrigues_does() {
-        // q for angle θ about unit axis a rotates v to v cos θ + (a × v) sin θ + a (a·v)(1 − cos θ).
         let (th, a) = (0.7f64, [2.0f64 / 3.0, -1.0 / 3.0, 2.0 / 3.0]);
         let q = [
             (0.5 * th).cos(),
@@ -442,16 +453,139 @@ mod tests {
             a[2] * (0.5 * th).sin(),
         ];
         let v = [0.3, -1.2, 2.5];
-        let cross = [
-            a[1] * v[2] - a[2] * v[1],
-            a[2] * v[0] - a[0] * v[2],
-            a[0] * v[1] - a[1] * v[0],
-        ];
-        let dot = a[0] * v[0] + a[1] * v[1] + a[2] * v[2];
         let got = rotate(q, v);
+        let want = rodrigues(a, th, v);
         for k in 0..3 {
-            let want = v[k] * th.cos() + cross[k] * th.sin() + a[k] * dot * (1.0 - th.cos());
-            assert!((got[k] - want).abs() < 1e-14, "{k}: {got:?}");
+            assert!((got[k] - want[k]).abs() < 1e-14, "{k}: {got:?}");
+        }
+    }
+
+    #[test]
+    fn the_cap_and_the_draft_against_the_sphere() {
+        // A radius other than 2 (where 2r = r + 2 = r²), so each use of the radius counts.
+        let r: f64 = 1.7;
+        let sphere = 4.0 / 3.0 * PI * r.powi(3);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * sphere;
+        assert_eq!(cap_volume(r, -0.3), 0.0);
+        assert_eq!(cap_volume(r, 0.0), 0.0);
+        assert!(close(cap_volume(r, r), 0.5 * sphere));
+        assert!(close(cap_volume(r, 2.0 * r), sphere));
+        assert!(close(cap_volume(r, 2.0 * r + 0.4), sphere));
+        // A cap of depth h against the disc slices π (r² − y²) integrated from −r to h − r
+        // (Simpson's rule on a cubic: exact).
+        let h = 0.6;
+        let slice = |y: f64| PI * (r * r - y * y);
+        let simpson = h / 6.0 * (slice(-r) + 4.0 * slice(-r + 0.5 * h) + slice(-r + h));
+        assert!(close(cap_volume(r, h), simpson));
+        // The draft holds the fraction asked, half at the centre, none and all at the ends.
+        assert_eq!(equilibrium_draft(r, 0.0), 0.0);
+        assert_eq!(equilibrium_draft(r, -0.2), 0.0);
+        assert_eq!(equilibrium_draft(r, 1.0), 2.0 * r);
+        assert_eq!(equilibrium_draft(r, 1.3), 2.0 * r);
+        assert!((equilibrium_draft(r, 0.5) - r).abs() < 1e-14);
+        for f in [1e-6, 0.1, 0.37, 0.9, 1.0 - 1e-9] {
+            let d = equilibrium_draft(r, f);
+            assert!(d > 0.0 && d < 2.0 * r, "{f}: {d}");
+            assert!(close(cap_volume(r, d), f * sphere), "{f}: {d}");
+        }
+    }
+
+    #[test]
+    fn a_roll_turns_the_ball_about_the_horizontal_axis_across_its_travel() {
+        // From an arbitrary orientation, a travel (dx, dz) turns every body vector further by
+        // |Δ| / r about (dz, 0, −dx) / |Δ| (rolling without slipping on the ground plane).
+        let mut b = ball(0.5);
+        let (th0, a0) = (1.1f64, [0.6f64, 0.0, 0.8]);
+        let s0 = (0.5 * th0).sin();
+        b.rotation = [(0.5 * th0).cos(), a0[0] * s0, a0[1] * s0, a0[2] * s0];
+        let before = b.rotation;
+        let (from, to) = ([1.0, 0.5, 2.0], [1.3, 0.9, 1.6]);
+        b.roll(from, to);
+        let (dx, dz) = (0.3, -0.4);
+        let dist = 0.5;
+        let axis = [dz / dist, 0.0, -dx / dist];
+        let norm: f64 = b.rotation.iter().map(|c| c * c).sum();
+        assert!((norm - 1.0).abs() < 1e-15, "{:?}", b.rotation);
+        let v = [0.3, -1.2, 2.5];
+        let got = rotate(b.rotation, v);
+        let want = rodrigues(axis, dist / b.radius, rotate(before, v));
+        for k in 0..3 {
+            assert!(
+                (got[k] - want[k]).abs() < 1e-14,
+                "{k}: {got:?} against {want:?}"
+            );
+        }
+        // No horizontal travel (or none that is finite): no turn, not a NaN.
+        for to in [
+            [1.0, 7.0, 2.0],
+            [f64::INFINITY, 0.0, 2.0],
+            [f64::NAN, 0.0, 0.0],
+        ] {
+            let mut c = b;
+            c.roll(from, to);
+            assert_eq!(c.rotation, b.rotation, "{to:?}");
+        }
+    }
+
+    /// Water that carries its surface sideways at `drift` (units/s) over a level `level`. The
+    /// kinematic ball reads only the displacement and velocity of its particle, never the
+    /// height query that `reach` bounds.
+    struct Drift {
+        level: f64,
+        drift: [f64; 2],
+    }
+
+    impl Surface for Drift {
+        fn displacement(&self, _x: f64, _z: f64, t: f64) -> [f64; 3] {
+            [self.drift[0] * t, self.level, self.drift[1] * t]
+        }
+        fn velocity(&self, _x: f64, _z: f64, _t: f64) -> [f64; 3] {
+            [self.drift[0], 0.0, self.drift[1]]
+        }
+        fn partials(&self, _x: f64, _z: f64, _t: f64) -> ([f64; 3], [f64; 3]) {
+            ([1.0, 0.0, 0.0], [0.0, 0.0, 1.0])
+        }
+        fn amplitude_sum(&self) -> f64 {
+            0.0
+        }
+        fn reach(&self) -> f64 {
+            f64::INFINITY
+        }
+        fn has_horizontal(&self) -> bool {
+            true
+        }
+    }
+
+    #[test]
+    fn a_kinematic_ball_rides_its_surface_particle_float_offset_above_and_rolls() {
+        let sea = Drift {
+            level: 0.25,
+            drift: [3.0, -4.0],
+        };
+        let mut b = FloatingBall {
+            mode: BallMode::Kinematic,
+            anchor: [1.0, -2.0],
+            ..ball(0.3)
+        };
+        assert!(b.float_offset > 0.0 && b.float_offset < b.radius);
+        // At t = 0 the particle is at its rest point: the ball only rises onto it, no turn.
+        b.place_kinematic(&sea, 0.0);
+        assert_eq!(b.position, [1.0, 0.25 + b.float_offset, -2.0]);
+        assert_eq!(b.velocity, [3.0, 0.0, -4.0]);
+        assert_eq!(b.rotation, [1.0, 0.0, 0.0, 0.0]);
+        // At t = 0.2 it has travelled (0.6, −0.8) with the particle: turned by 1 / r about
+        // (−0.8, 0, −0.6).
+        b.place_kinematic(&sea, 0.2);
+        let want = [1.0 + 3.0 * 0.2, 0.25 + b.float_offset, -2.0 - 4.0 * 0.2];
+        for k in 0..3 {
+            assert!((b.position[k] - want[k]).abs() < 1e-15, "{:?}", b.position);
+        }
+        assert_eq!(b.velocity, [3.0, 0.0, -4.0]);
+        let v = [0.3, -1.2, 2.5];
+        let got = rotate(b.rotation, v);
+        let turned = rodrigues([-0.8, 0.0, -0.6], 1.0 / b.radius, v);
+        for k in 0..3 {
+            assert!((got[k] - turned[k]).abs() < 1e-14, "{k}: {got:?}");
         }
     }
 }
