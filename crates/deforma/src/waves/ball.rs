@@ -35,12 +35,11 @@ pub fn equilibrium_draft(r: f64, fraction: f64) -> f64 {
         return 2.0 * r;
     }
     let f = |u: f64| u * u * (3.0 - u) / 4.0;
+    // 200 halvings of [0, 2] reach the last bit of any draft over 1e-44 of the radius; once
+    // the interval is two neighbouring numbers, mid is one of them and halving keeps it.
     let (mut lo, mut hi) = (0.0f64, 2.0f64);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
         if f(mid) < fraction {
             lo = mid;
         } else {
@@ -524,6 +523,45 @@ mod tests {
             let mut c = b;
             c.roll(from, to);
             assert_eq!(c.rotation, b.rotation, "{to:?}");
+        }
+    }
+
+    #[test]
+    fn many_rolls_keep_the_orientation_a_rotation() {
+        // Each product of unit quaternions is unit only to rounding; the roll divides by the
+        // norm, so after 10⁵ rolls round a circle (the ball of a long sea run) the norm is
+        // still 1 to a few ε. Without the division it wanders off, and multiplying by the norm
+        // instead squares the error every roll.
+        let mut b = ball(0.5);
+        let mut from = [3.0, 0.0, 0.0];
+        for k in 1..=100_000 {
+            let a = k as f64 * 0.01;
+            let to = [3.0 * a.cos(), 0.0, 3.0 * a.sin()];
+            b.roll(from, to);
+            from = to;
+        }
+        let norm = b.rotation.iter().map(|c| c * c).sum::<f64>().sqrt();
+        assert!((norm - 1.0).abs() <= 4.0 * f64::EPSILON, "{norm}");
+        // An orientation that has drifted off unit (here by 10 %, to see each component) comes
+        // back from one roll as the roll of its unit self.
+        let (th, a) = (0.9f64, [2.0f64 / 3.0, -1.0 / 3.0, 2.0 / 3.0]);
+        let s = (0.5 * th).sin();
+        let unit = [(0.5 * th).cos(), a[0] * s, a[1] * s, a[2] * s];
+        let (from, to) = ([0.0, 0.0, 0.0], [0.7, 0.0, -0.2]);
+        let mut drifted = FloatingBall {
+            rotation: unit.map(|c| 1.1 * c),
+            ..b
+        };
+        drifted.roll(from, to);
+        let mut exact = FloatingBall {
+            rotation: unit,
+            ..b
+        };
+        exact.roll(from, to);
+        for k in 0..4 {
+            assert!(exact.rotation[k].abs() > 0.05, "{:?}", exact.rotation);
+            let d = (drifted.rotation[k] - exact.rotation[k]).abs();
+            assert!(d <= 4.0 * f64::EPSILON, "{k}: {:?}", drifted.rotation);
         }
     }
 
