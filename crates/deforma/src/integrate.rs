@@ -845,7 +845,7 @@ mod tests {
         ] {
             let err = read(bad.clone()).unwrap_err();
             assert!(
-                err.contains("1..=1000000") && err.contains("auto"),
+                err.contains(&format!("1..={MAX_AUTO_SUBSTEPS}")) && err.contains("auto"),
                 "{bad}: {err}"
             );
         }

@@ -442,15 +442,16 @@ mod tests {
         [0, 1, 2].map(|k| v[k] * th.cos() + cross[k] * th.sin() + a[k] * dot * (1.0 - th.cos()))
     }
 
+    /// The unit quaternion of a turn by θ about unit axis a.
+    fn axis_angle(a: [f64; 3], th: f64) -> [f64; 4] {
+        let (s, c) = (0.5 * th).sin_cos();
+        [c, a[0] * s, a[1] * s, a[2] * s]
+    }
+
     #[test]
     fn rotate_turns_a_vector_as_rodrigues_does() {
         let (th, a) = (0.7f64, [2.0f64 / 3.0, -1.0 / 3.0, 2.0 / 3.0]);
-        let q = [
-            (0.5 * th).cos(),
-            a[0] * (0.5 * th).sin(),
-            a[1] * (0.5 * th).sin(),
-            a[2] * (0.5 * th).sin(),
-        ];
+        let q = axis_angle(a, th);
         let v = [0.3, -1.2, 2.5];
         let got = rotate(q, v);
         let want = rodrigues(a, th, v);
@@ -494,9 +495,7 @@ mod tests {
         // From an arbitrary orientation, a travel (dx, dz) turns every body vector further by
         // |Δ| / r about (dz, 0, −dx) / |Δ| (rolling without slipping on the ground plane).
         let mut b = ball(0.5);
-        let (th0, a0) = (1.1f64, [0.6f64, 0.0, 0.8]);
-        let s0 = (0.5 * th0).sin();
-        b.rotation = [(0.5 * th0).cos(), a0[0] * s0, a0[1] * s0, a0[2] * s0];
+        b.rotation = axis_angle([0.6, 0.0, 0.8], 1.1);
         let before = b.rotation;
         let (from, to) = ([1.0, 0.5, 2.0], [1.3, 0.9, 1.6]);
         b.roll(from, to);
@@ -545,8 +544,7 @@ mod tests {
         // An orientation that has drifted off unit (here by 10 %, to see each component) comes
         // back from one roll as the roll of its unit self.
         let (th, a) = (0.9f64, [2.0f64 / 3.0, -1.0 / 3.0, 2.0 / 3.0]);
-        let s = (0.5 * th).sin();
-        let unit = [(0.5 * th).cos(), a[0] * s, a[1] * s, a[2] * s];
+        let unit = axis_angle(a, th);
         let (from, to) = ([0.0, 0.0, 0.0], [0.7, 0.0, -0.2]);
         let mut drifted = FloatingBall {
             rotation: unit.map(|c| 1.1 * c),
