@@ -4,10 +4,12 @@
 # Runs the mutants of FILE... (default: the core files listed below) against the library's
 # tests, excluding the equivalent mutants of scripts/mutants-skip.txt, and writes its results
 # under mutants.out/ (caught.txt, missed.txt, ...). Builds with the `mutants` profile
-# (Cargo.toml: incremental, opt-level 1), so a mutant's rebuild takes about 12 s on 2 cores
-# instead of 40. --lib runs only the unit tests beside the code, --test NAME (repeatable) that
-# integration test too (seconds a mutant: a first pass); with neither, every test of the
-# library runs (a minute or more a mutant). --shard K/N runs the K-th of N slices, for several
+# (Cargo.toml: incremental, the library unoptimised, its dependencies optimised). --lib builds
+# and runs only the unit tests beside the code, --test NAME (repeatable) that integration test
+# too; each is passed to every cargo call (`--cargo-arg`), so a mutant rebuilds only those
+# binaries: with --lib about 2 s of build and 1-2 s of tests on 2 cores (it was 27 s when the
+# build made every test binary). With neither, every test of the library is built and runs
+# (a minute or more a mutant). --shard K/N runs the K-th of N slices, for several
 # machines or runs; --resume skips the mutants an earlier run here caught (cargo-mutants'
 # --iterate), so a stopped run goes on where it was; --in-diff FILE only the mutants of the
 # lines a diff (`git diff main > FILE`) touches, as before each submission. Other options
@@ -19,8 +21,8 @@ tests=()
 files=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --lib) tests+=(--lib); shift ;;
-    --test) tests+=(--test "$2"); shift 2 ;;
+    --lib) tests+=(--cargo-arg=--lib); shift ;;
+    --test) tests+=("--cargo-arg=--test=$2"); shift 2 ;;
     --shard) args+=(--shard "$2"); shift 2 ;;
     --resume) args+=(--iterate); shift ;;
     --in-diff) args+=(--in-diff "$2"); shift 2 ;;
@@ -29,7 +31,6 @@ while [ $# -gt 0 ]; do
     *) files+=("$1"); shift ;;
   esac
 done
-[ ${#tests[@]} -gt 0 ] && tests=(-- "${tests[@]}")
 if [ ${#files[@]} -eq 0 ]; then
   files=(crates/deforma/src/net/spring.rs crates/deforma/src/forces.rs crates/deforma/src/term.rs
          crates/deforma/src/contact.rs crates/deforma/src/net/mod.rs crates/deforma/src/net/kernel.rs
@@ -45,4 +46,4 @@ while IFS= read -r re; do
   case "$re" in ''|'#'*) continue ;; esac
   args+=(--exclude-re "$re")
 done < scripts/mutants-skip.txt
-exec cargo mutants "${args[@]}" "${tests[@]}"
+exec cargo mutants "${args[@]}" ${tests[@]+"${tests[@]}"}

@@ -161,10 +161,8 @@ impl Contact {
                 return;
             }
             let a = dd[0] * dd[0] + dd[1] * dd[1] + dd[2] * dd[2];
+            // A path that misses the sphere has disc < 0: its root is NaN, and NaN ≤ 1 is false.
             let disc = b * b - a * c;
-            if disc < 0.0 {
-                return;
-            }
             let th = (-b - disc.sqrt()) / a;
             if th <= 1.0 {
                 *t = th.max(0.0);
@@ -202,10 +200,8 @@ impl Contact {
                 x0[2][p] + t * (s.x[2][p] - x0[2][p]),
             ];
             let d = [xp[0] - cpos[0], xp[1] - cpos[1], xp[2] - cpos[2]];
+            // At the centre (l = 0) the normal is 0/0: NaN, and so is vn below, which skips it.
             let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-            if l.is_nan() || l <= 0.0 {
-                continue;
-            }
             let nn = [d[0] / l, d[1] / l, d[2] / l];
             let vn = (0..3)
                 .map(|ax| (s.v[ax][p] - s.v[ax][n]) * nn[ax])
@@ -229,6 +225,21 @@ impl Contact {
     }
 }
 
+/// Whether any of the points `x` (per axis) lies strictly closer to `c` than `√r2`: a
+/// branch-free pass (it vectorises) that lets a row far from the ball skip the spring pass.
+#[inline(always)]
+fn any_within(x: [&[f64]; 3], c: [f64; 3], r2: f64) -> bool {
+    let [xs, ys, zs] = x;
+    let mut near = false;
+    for i in 0..xs.len() {
+        let dx = xs[i] - c[0];
+        let dy = ys[i] - c[1];
+        let dz = zs[i] - c[2];
+        near |= dx * dx + dy * dy + dz * dz < r2;
+    }
+    near
+}
+
 /// The contact springs as a term of the force list: the one law ([`Contact::force`]) read by
 /// every integrator path.
 impl ForceTerm for Contact {
@@ -247,15 +258,8 @@ impl ForceTerm for Contact {
         let r2 = self.activation_distance * self.activation_distance;
         let [rx, ry, rz] = row.x;
         let nx = rx.len();
-        let mut near = false;
-        for i in 0..nx {
-            let dx = rx[i] - ball[0];
-            let dy = ry[i] - ball[1];
-            let dz = rz[i] - ball[2];
-            near |= dx * dx + dy * dy + dz * dz < r2;
-        }
         let mut contacts = 0;
-        if near {
+        if any_within(row.x, ball, r2) {
             for i in 0..nx {
                 let d = [rx[i] - ball[0], ry[i] - ball[1], rz[i] - ball[2]];
                 let l2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
@@ -315,8 +319,8 @@ impl ForceTerm for Contact {
             .map(|p| {
                 let d = [x[0][p] - c[0], x[1][p] - c[1], x[2][p] - c[2]];
                 let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-                if l < self.activation_distance && l < r {
-                    0.5 * k * (r - l).powi(2)
+                if l < self.activation_distance {
+                    0.5 * k * (r - l).max(0.0).powi(2) // a stretched spring pushes nothing
                 } else {
                     0.0
                 }
@@ -576,9 +580,10 @@ mod tests {
         });
         let d = [2.0, -3.0, 6.0]; // l = 7 > rest: exists, pushes nothing
         assert_eq!(contact.force(d, 7.0), Some([0.0; 3]));
-        let d = [1.0, -2.0, 2.0]; // l = 3
-        let f = contact.force(d, 3.0).expect("a spring at 3 < 8");
-        let want = d.map(|c| 300.0 * (6.0 - 3.0) * c / 3.0);
+        // l = 4.5; no component is ±1, where × and ÷ by it would agree.
+        let d = [1.5, -3.0, 3.0];
+        let f = contact.force(d, 4.5).expect("a spring at 4.5 < 8");
+        let want = d.map(|c| 300.0 * (6.0 - 4.5) * c / 4.5);
         close(f, want, 1e-12, "force");
         assert_eq!(contact.force([0.0, 0.0, 9.0], 9.0), None);
         assert_eq!(contact.rates(0.1), (3000.0, 0.0));
@@ -593,45 +598,340 @@ mod tests {
             "exactly r"
         );
         assert!(check_swept_travel([0.0, 0.0, -99.0], h, r).is_ok());
+        // The speed is the length of all three components.
+        assert!(check_swept_travel([50.0, 50.0, 60.0], h, r).is_ok(), "92.7");
+        assert!(check_swept_travel([60.0, 70.0, 60.0], h, r).is_err(), "110");
         let e = check_swept_travel([0.0, 0.0, -101.0], h, r).unwrap_err();
         assert!(e.to_string().contains("ball.velocity"), "{e}");
     }
 
     /// In the implicit system a contact spring has a block only while it pushes: closer than
-    /// both the activation distance and its rest length (here 8 and 6), and not at the centre.
+    /// both the activation distance and its rest length, and not at the centre. Here the ball
+    /// is off the origin; particles at 3 (pushing, along (2, −2, 1) / 3), exactly at the rest
+    /// length 6 (a spring that pushes nothing), 7 (stretched), 9 (no spring) and 0 (no
+    /// direction); then, with the activation distance 5 below the rest length, one exactly at 5.
     #[test]
     fn a_contact_block_only_while_the_spring_pushes() {
+        let h = 0.01;
+        let c = [1.0, -2.0, 0.5];
+        let at = |o: [f64; 3]| [c[0] + o[0], c[1] + o[1], c[2] + o[2]];
+        let blocks_of = |activation_distance: f64, offsets: &[[f64; 3]]| {
+            let contact = Contact::new(&ContactConfig {
+                stiffness: 300.0,
+                activation_distance,
+                rest_length: 6.0,
+                ..ContactConfig::default()
+            });
+            let mut x0: Vec<[f64; 3]> = offsets.iter().map(|&o| at(o)).collect();
+            x0.push(c);
+            let (x0, _) = stepped(&x0, &vec![[0.0; 3]; x0.len()], h);
+            let n = offsets.len();
+            let mut blocks = PointBlocks::default();
+            blocks.clear(n + 1);
+            contact.add_blocks(&x0, n, h, &mut blocks);
+            assert!(blocks.to_ground.iter().all(|g| *g == [0.0; 5]));
+            blocks.to_ball
+        };
+        let b = blocks_of(
+            8.0,
+            &[
+                [2.0, -2.0, 1.0],
+                [0.0, 6.0, 0.0],
+                [0.0, -7.0, 0.0],
+                [0.0, 0.0, -9.0],
+                [0.0; 3],
+            ],
+        );
+        let u = [2.0 / 3.0, -2.0 / 3.0, 1.0 / 3.0];
+        close([b[0][0], b[0][1], b[0][2]], u, 1e-15, "direction");
+        assert_eq!(b[0][3], 0.0, "no isotropic part");
+        assert!(
+            (b[0][4] - h * h * 300.0).abs() < 1e-15,
+            "h² k_c: {:?}",
+            b[0]
+        );
+        for p in 1..6 {
+            assert_eq!(b[p], [0.0; 5], "particle {p}");
+        }
+        let b = blocks_of(5.0, &[[3.0, 0.0, -4.0], [0.0, 4.0, 0.0]]);
+        assert_eq!(b[0], [0.0; 5], "at the activation distance: no spring");
+        assert!(b[1][4] > 0.0, "within both: {:?}", b[1]);
+    }
+
+    /// The row pass's gate: true exactly when some point is strictly within `√r2` of the
+    /// centre, whatever the signs and sizes of the offsets (each below chosen so that a
+    /// squared term taken as a sum, a quotient, a difference or a product would be wrong).
+    #[test]
+    fn any_within_is_strictly_within_the_distance() {
+        let c = [10.0, -4.0, 2.0];
+        let near = |offsets: &[[f64; 3]], r2: f64| {
+            let pts: Vec<[f64; 3]> = offsets
+                .iter()
+                .map(|o| [c[0] + o[0], c[1] + o[1], c[2] + o[2]])
+                .collect();
+            let axis = |a: usize| pts.iter().map(|p| p[a]).collect::<Vec<f64>>();
+            let (xs, ys, zs) = (axis(0), axis(1), axis(2));
+            any_within([&xs, &ys, &zs], c, r2)
+        };
+        assert!(near(&[[0.5, 0.5, 0.5]], 1.0), "0.75 < 1");
+        assert!(near(&[[-0.5, 0.5, -0.5]], 1.0), "0.75 < 1");
+        assert!(near(&[[2.0, 2.0, 0.1]], 9.0), "8.01 < 9");
+        assert!(!near(&[[0.0, 3.0, 0.0]], 9.0), "exactly at the distance");
+        assert!(!near(&[[2.0, 2.0, 0.0]], 1.0), "8 > 1");
+        assert!(!near(&[[0.0, 2.0, 2.0]], 1.0), "8 > 1");
+        assert!(!near(&[[2.0, 0.0, 2.0]], 1.0), "8 > 1");
+        assert!(!near(&[[5.0, 0.0, 0.0], [0.0, 0.0, -5.0]], 4.0), "all far");
+        assert!(
+            near(&[[5.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.0, -0.2, 0.0]], 4.0),
+            "two near"
+        );
+        assert!(near(&[[0.1, 0.0, 0.0], [0.0, 0.0, -0.2]], 4.0), "all near");
+        assert!(!near(&[], 4.0), "no points");
+    }
+
+    /// The contact as a term of the force list is the contact law: no uniform acceleration;
+    /// `add_forces` the contact's own (forces and count); a row's pass gives each particle
+    /// the force of its offset and the ball their reactions, and counts the springs; the
+    /// energy is ½ k_c (r − l)² over the springs that push; the rate bound k_c / m.
+    #[test]
+    fn the_contact_term_is_the_contact_law() {
         let contact = Contact::new(&ContactConfig {
             stiffness: 300.0,
             activation_distance: 8.0,
             rest_length: 6.0,
             ..ContactConfig::default()
         });
-        let h = 0.01;
-        // Particles at distances 5 (pushing), 7 (a stretched spring: pushes nothing), 9 (no
-        // spring) and 0 (no direction), then the ball at the origin.
-        let (x0, _) = stepped(
-            &[
-                [3.0, 0.0, 4.0],
-                [0.0, 7.0, 0.0],
-                [0.0, 0.0, -9.0],
-                [0.0; 3],
-                [0.0; 3],
-            ],
-            &[[0.0; 3]; 5],
+        let term: &dyn ForceTerm = &contact;
+        assert_eq!(term.acceleration(), [0.0; 3]);
+        let c = [1.0, -2.0, 0.5];
+        // Offsets: pushing at 3 and at 4.5, a stretched spring at 7, none at 9.
+        let offsets = [
+            [2.0, -2.0, 1.0],
+            [1.5, -3.0, 3.0],
+            [0.0, 7.0, 0.0],
+            [0.0, 0.0, -9.0],
+        ];
+        let n = offsets.len();
+        let mut x = crate::integrate::zeros3(n + 1);
+        for (p, o) in offsets.iter().enumerate() {
+            for ax in 0..3 {
+                x[ax][p] = c[ax] + o[ax];
+            }
+        }
+        for ax in 0..3 {
+            x[ax][n] = c[ax];
+        }
+        let v = crate::integrate::zeros3(n + 1);
+        let mut f_term = crate::integrate::zeros3(n + 1);
+        let mut f_law = crate::integrate::zeros3(n + 1);
+        assert_eq!(term.add_forces(&x, &v, n, &mut f_term), 3);
+        assert_eq!(contact.add_forces(&x, n, &mut f_law), 3);
+        assert_eq!(f_term, f_law);
+        // The row pass over the four particles, with forces already there added to.
+        let mut acc = [vec![0.5; n], vec![0.0; n], vec![0.0; n]];
+        let mut ball = [0.0, 1.0, 0.0];
+        let row = Row {
+            p0: 0,
+            x: [&x[0][..n], &x[1][..n], &x[2][..n]],
+            v: [&v[0][..n], &v[1][..n], &v[2][..n]],
+            ball: c,
+        };
+        let [ax_, ay_, az_] = &mut acc;
+        assert_eq!(term.add_row(&row, [ax_, ay_, az_], &mut ball), 3);
+        let mut reaction = [0.0, 1.0, 0.0];
+        for (p, o) in offsets.iter().enumerate() {
+            let l = (o[0] * o[0] + o[1] * o[1] + o[2] * o[2]).sqrt();
+            let want = contact.force(*o, l).unwrap_or([0.0; 3]);
+            let had = [0.5, 0.0, 0.0];
+            close(
+                [acc[0][p], acc[1][p], acc[2][p]],
+                [0, 1, 2].map(|a| had[a] + want[a]),
+                1e-12,
+                "row force",
+            );
+            for a in 0..3 {
+                reaction[a] -= want[a];
+            }
+        }
+        close(ball, reaction, 1e-12, "the ball's reaction");
+        // The same row, far from the ball: nothing.
+        let mut acc2 = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+        let mut ball2 = [0.0; 3];
+        let far = Row {
+            ball: [100.0, 0.0, 0.0],
+            ..row
+        };
+        let [a2, b2, c2] = &mut acc2;
+        assert_eq!(term.add_row(&far, [a2, b2, c2], &mut ball2), 0);
+        assert!(acc2.iter().all(|a| a.iter().all(|&f| f == 0.0)) && ball2 == [0.0; 3]);
+        let e = term.energy(&x, n);
+        let want = 0.5 * 300.0 * ((6.0f64 - 3.0).powi(2) + (6.0f64 - 4.5).powi(2));
+        assert!((e - want).abs() < 1e-9, "energy {e} against {want}");
+        assert_eq!(term.rates(2.0), (150.0, 0.0));
+        // With the activation distance (5) below the rest length: a particle exactly at 5 has
+        // no spring, one at 4 pushes with ½ k_c (6 − 4)².
+        let short = Contact::new(&ContactConfig {
+            stiffness: 300.0,
+            activation_distance: 5.0,
+            rest_length: 6.0,
+            ..ContactConfig::default()
+        });
+        let mut x = crate::integrate::zeros3(3);
+        x[1][0] = 5.0;
+        x[2][1] = -4.0;
+        assert_eq!(ForceTerm::energy(&short, &x, 2), 0.5 * 300.0 * 4.0);
+    }
+
+    /// On a net big enough to run in parallel chunks, and on a small one, each particle gets
+    /// the force of its own offset from the ball (`Contact::force`), the ball the sum of their
+    /// reactions, and the count is the number of springs that exist.
+    #[test]
+    fn add_forces_is_each_particles_own_force_and_the_ball_their_reaction() {
+        let contact = Contact::new(&ContactConfig {
+            stiffness: 300.0,
+            activation_distance: 8.0,
+            rest_length: 6.0,
+            ..ContactConfig::default()
+        });
+        for n in [9, crate::par::PARALLEL_THRESHOLD + CHUNK + 5] {
+            // Particles on a wavy line through the ball, 0.003 apart, so that the chunk
+            // boundaries (4096 apart) fall inside the activation sphere.
+            let mut x = crate::integrate::zeros3(n + 1);
+            let centre = [0.5 * n as f64 * 0.003, 0.25, -0.5];
+            for p in 0..n {
+                let t = p as f64 * 0.003;
+                x[0][p] = t;
+                x[1][p] = 0.5 * (t - centre[0]).sin();
+                x[2][p] = 0.0;
+            }
+            for ax in 0..3 {
+                x[ax][n] = centre[ax];
+            }
+            let mut f = crate::integrate::zeros3(n + 1);
+            f[2][3] = 1.5; // forces already there are added to
+            let count = contact.add_forces(&x, n, &mut f);
+            let (mut want_count, mut ball) = (0, [0.0; 3]);
+            for p in 0..n {
+                let d = [0, 1, 2].map(|ax| x[ax][p] - centre[ax]);
+                let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                let want = match contact.force(d, l) {
+                    Some(fp) => {
+                        want_count += 1;
+                        fp
+                    }
+                    None => [0.0; 3],
+                };
+                let had = if p == 3 { [0.0, 0.0, 1.5] } else { [0.0; 3] };
+                for ax in 0..3 {
+                    ball[ax] -= want[ax];
+                    assert_eq!(
+                        f[ax][p],
+                        had[ax] + want[ax],
+                        "particle {p} axis {ax}, n {n}"
+                    );
+                }
+            }
+            assert!(
+                want_count >= n.min(5000),
+                "the ball touches the net: {want_count}"
+            );
+            assert_eq!(count, want_count, "n {n}");
+            let fb = [f[0][n], f[1][n], f[2][n]];
+            close(fb, ball, 1e-9 * want_count as f64, "the ball's reaction");
+        }
+    }
+
+    /// The swept test is a test of the path: a particle that moves away from the sphere over
+    /// the step (outside it, or inside it) is not struck, even where its velocity at the
+    /// step's end points at the ball (as an explicit or RK4 step can leave it); one whose
+    /// path passes the sphere by is not struck either.
+    #[test]
+    fn a_particle_moving_away_over_the_step_is_not_struck() {
+        let contact = Contact::new(&ContactConfig::default());
+        let (r, h) = (1.0, 0.01);
+        // Outside at 2, inside at 0.5, and passing the sphere 1.5 from its centre; ball last.
+        let x0 = [[0.0, 0.0, 2.0], [0.5, 0.0, 0.0], [-3.0, 1.5, 0.0], [0.0; 3]];
+        let v = [
+            [0.0, 0.0, 10.0],
+            [10.0, 0.0, 0.0],
+            [600.0, 0.0, 0.0],
+            [0.0; 3],
+        ];
+        let (start, mut s) = stepped(&x0, &v, h);
+        // The end-of-step velocities point at the ball: only the paths recede.
+        s.v[2][0] = -10.0;
+        s.v[0][1] = -10.0;
+        s.v[1][2] = -10.0;
+        let inv_mass = [1.0, 1.0, 1.0, 0.1];
+        let before = s.clone();
+        let mut scratch = SweepScratch::default();
+        assert_eq!(
+            contact.sweep(r, &start, &mut s, &inv_mass, h, &mut scratch),
+            0
+        );
+        assert_eq!(s, before);
+    }
+
+    /// A pinned particle (inverse mass 0) is an immovable obstacle: the ball that runs into it
+    /// takes the whole impulse (its normal velocity goes to the particle's, 0), and is moved
+    /// back over the rest of the step to touch it. Were the ball pinned too, nothing moves (no
+    /// impulse, no NaN from 0/0).
+    #[test]
+    fn a_pinned_particle_stops_the_ball_alone() {
+        let contact = Contact::new(&ContactConfig::default());
+        let (r, h) = (1.0, 0.01);
+        // The ball at the origin moving +z at 150 meets the particle at z = 2 at t = 2/3.
+        let (start, mut s) = stepped(
+            &[[0.0, 0.0, 2.0], [0.0; 3]],
+            &[[0.0; 3], [0.0, 0.0, 150.0]],
             h,
         );
-        let mut blocks = PointBlocks::default();
-        blocks.clear(5);
-        contact.add_blocks(&x0, 4, h, &mut blocks);
-        let b = blocks.to_ball[0];
-        close([b[0], b[1], b[2]], [0.6, 0.0, 0.8], 1e-15, "direction");
-        assert_eq!(b[3], 0.0, "no isotropic part");
-        assert!((b[4] - h * h * 300.0).abs() < 1e-15, "h² k_c: {b:?}");
-        for p in 1..4 {
-            assert_eq!(blocks.to_ball[p], [0.0; 5], "particle {p}");
-        }
-        assert!(blocks.to_ground.iter().all(|g| *g == [0.0; 5]));
+        let mut scratch = SweepScratch::default();
+        let mut hit = s.clone();
+        assert_eq!(
+            contact.sweep(r, &start, &mut hit, &[0.0, 0.5], h, &mut scratch),
+            1
+        );
+        assert_eq!([hit.v[2][0], hit.x[2][0]], [0.0, 2.0], "the particle stays");
+        assert!(
+            hit.v[2][1].abs() < 1e-12,
+            "the ball stopped: {}",
+            hit.v[2][1]
+        );
+        // 1.5 over the step, less (1 − 2/3) h 150 = 0.5 given back: touching at z = 1.
+        assert!(
+            (hit.x[2][1] - 1.0).abs() < 1e-12,
+            "the ball at {}",
+            hit.x[2][1]
+        );
+        let before = s.clone();
+        assert_eq!(
+            contact.sweep(r, &start, &mut s, &[0.0, 0.0], h, &mut scratch),
+            0
+        );
+        assert_eq!(s, before, "both pinned");
+    }
+
+    /// Restitution 0 never pulls: a particle whose path meets the sphere but whose velocity at
+    /// the step's end already points away from the ball (a spring turned it within the step,
+    /// as an explicit or RK4 step can leave it) gets no impulse.
+    #[test]
+    fn a_hit_whose_end_velocity_recedes_gets_no_impulse() {
+        let contact = Contact::new(&ContactConfig::default());
+        let (r, h) = (1.0, 0.01);
+        let (start, mut s) = stepped(
+            &[[0.0, 0.0, 2.0], [0.0; 3]],
+            &[[0.0, 0.0, -150.0], [0.0; 3]],
+            h,
+        );
+        s.v[2][0] = 10.0;
+        let before = s.clone();
+        let mut scratch = SweepScratch::default();
+        assert_eq!(
+            contact.sweep(r, &start, &mut s, &[1.0, 0.5], h, &mut scratch),
+            0
+        );
+        assert_eq!(s, before);
     }
 
     /// Each `[contact]` number must be finite and >= 0, and the error names the key.
