@@ -793,7 +793,8 @@ mod tests {
             rest_length: 6.0,
             ..ContactConfig::default()
         });
-        for n in [9, crate::par::PARALLEL_THRESHOLD + CHUNK + 5] {
+        // Below the parallel threshold in one chunk and in two, and above it in three.
+        for n in [9, CHUNK + 300, crate::par::PARALLEL_THRESHOLD + CHUNK + 5] {
             // Particles on a wavy line through the ball, 0.003 apart, so that the chunk
             // boundaries (4096 apart) fall inside the activation sphere.
             let mut x = crate::integrate::zeros3(n + 1);

@@ -248,8 +248,9 @@ impl Net {
         let chunk = band_rows * nx;
         let bands = scratch.bands.len();
         let parallel = parallel(n);
-        // Phase 1: copies of the rows each band reads but does not own, before any writes.
-        if scratch.bands.len() > 1 {
+        // Phase 1: copies of the rows each band reads but does not own, before any writes
+        // (none where one band holds the whole net: its ghost rows are all off the grid).
+        {
             let (xs, vs) = (&*x, &*v);
             let copy = |(b, ghost): (usize, &mut [Vec<R>; 6])| {
                 let b0 = b * band_rows;

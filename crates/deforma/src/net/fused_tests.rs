@@ -75,12 +75,22 @@ pub(super) fn setup_net(nodes: [u32; 2], layout: Layout, mode: DampingMode, cut:
 
 #[test]
 fn fused_step_matches_the_reference_and_is_independent_of_bands() {
-    for (mode, cut) in [
-        (DampingMode::Relative, true),
-        (DampingMode::Axial, true),
-        (DampingMode::Relative, false),
+    for (mode, cut, wide) in [
+        (DampingMode::Relative, true, false),
+        (DampingMode::Axial, true, false),
+        (DampingMode::Relative, false, false),
+        (DampingMode::Relative, true, true),
     ] {
-        let (net, x, v, w, contact, ball) = setup(mode, cut);
+        // Wide: more than 64 columns (two words of alive bits a row), and springs torn in
+        // every family (a lower limit).
+        let (mut net, x, v, w, contact, ball) = if wide {
+            setup_net([70, 12], Layout::StructuralShearBend, mode, cut)
+        } else {
+            setup(mode, cut)
+        };
+        if wide {
+            net.break_force = 12.0;
+        }
         let n = net.len();
         let (dt, g) = (1e-3, [0.0, -9.81, 0.0]);
         // Reference: the gather kernel plus the contact pass, then symplectic Euler.
@@ -135,6 +145,15 @@ fn fused_step_matches_the_reference_and_is_independent_of_bands() {
             let mut expect = net.over_limit(&x);
             expect.sort();
             assert!(!expect.is_empty());
+            if wide {
+                let families: std::collections::BTreeSet<usize> =
+                    expect.iter().map(|&(f, _)| f).collect();
+                assert_eq!(
+                    families.len(),
+                    net.families.len(),
+                    "over the limit in every family"
+                );
+            }
             assert_eq!(over, expect, "{rows} rows per band");
             // The watch's sums: Σ|v|² and Σx of the new state.
             let v2: f64 = (0..n)
@@ -176,9 +195,10 @@ fn fused_step_matches_the_reference_and_is_independent_of_bands() {
 #[test]
 fn non_finite_input_is_reported() {
     let (net, x, v, w, contact, ball) = setup(DampingMode::Relative, true);
-    // A NaN position, an infinite velocity; the default scratch (the flat sweep for this
-    // net where the build has it) and the banded one.
-    for (axis, p, bad) in [(1, 100, f64::NAN), (0, 500, f64::INFINITY)] {
+    // A NaN position, an infinite velocity, a finite velocity whose square overflows (the
+    // positions stay finite: only Σ|v|² can tell); the default scratch (the flat sweep for
+    // this net where the build has it) and the banded one.
+    for (axis, p, bad) in [(1, 100, f64::NAN), (0, 500, f64::INFINITY), (2, 300, 1e160)] {
         for banded in [false, true] {
             let (mut xo, mut vo) = (x.clone(), v.clone());
             if axis == 1 {
@@ -293,6 +313,55 @@ fn one_scratch_serves_nets_of_any_shape_and_size() {
             s.0.layout
         );
     }
+}
+
+/// A scratch with a fixed band height carried from net to net refits its bands whenever any
+/// of the three things it keeps changes: the width alone (same rows a band, same number of
+/// bands), the number of bands alone, the rows a band alone (a net shorter than the band).
+/// Each net gets a fresh scratch's bits.
+#[test]
+fn a_banded_scratch_refits_when_width_bands_or_band_height_change() {
+    let ssb = Layout::StructuralShearBend;
+    let mut shared = FusedScratch::with_band_rows(4);
+    // Wider (the old, narrower buffers would not serve), narrower, fewer bands, shorter.
+    for nodes in [
+        [20, 29],
+        [37, 29],
+        [20, 29],
+        [20, 13],
+        [20, 3],
+        [20, 2],
+        [37, 29],
+    ] {
+        let s = setup_net(nodes, ssb, DampingMode::Relative, true);
+        let mut sc = FusedScratch::with_band_rows(4);
+        let fresh = step_bits(&s, &mut sc);
+        // with_band_rows takes the banded sweep at that height (or the net's, if shorter),
+        // whatever the net's size: the band-cut tests compare what they say they compare.
+        let rows = 4.min(s.0.ny);
+        assert_eq!(
+            (sc.band_rows, sc.bands.len()),
+            (rows, s.0.ny.div_ceil(rows))
+        );
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+        assert!(sc.flat.force.is_empty(), "{nodes:?} took the flat sweep");
+        assert!(step_bits(&s, &mut shared) == fresh, "{nodes:?}");
+    }
+    // The default scratch on two threads: 100 × 100 takes 2 bands of 50 rows, 100 × 127 two
+    // of 64; with the first's height kept, the second's last rows would be in no band.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let mut shared = FusedScratch::default();
+        for nodes in [[100, 100], [100, 127]] {
+            let s = setup_net(nodes, ssb, DampingMode::Relative, false);
+            let fresh = step_bits(&s, &mut FusedScratch::with_band_rows(s.0.ny));
+            assert!(step_bits(&s, &mut shared) == fresh, "{nodes:?}");
+            assert_eq!(shared.bands.len(), 2, "{nodes:?}");
+        }
+    });
 }
 
 /// The report's net takes the flat sweep and a net over its limit the banded one; the flat
