@@ -313,7 +313,8 @@ mod tests {
             let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
             [v[0] / l, v[1] / l, v[2] / l]
         };
-        for p in [[0.0, 0.5, 0.0], [0.0, 2.0, 0.0], [0.0, -0.5, 0.0]] {
+        // Points off the centre on every axis (a zero coordinate would hide its term's sign).
+        for p in [[0.4, 0.5, 0.7], [-0.2, 2.0, -0.6], [0.3, -0.5, 0.3]] {
             let exact = b.submerged_volume(p, n);
             let cells = 160;
             let step = 2.0 * r / cells as f64;
