@@ -468,6 +468,16 @@ mod tests {
         (start, s)
     }
 
+    /// The tests' contact: k_c = 300, rest length 6, the given activation distance.
+    fn k300_rest6(activation_distance: f64) -> Contact {
+        Contact::new(&ContactConfig {
+            stiffness: 300.0,
+            activation_distance,
+            rest_length: 6.0,
+            ..ContactConfig::default()
+        })
+    }
+
     fn close(a: [f64; 3], b: [f64; 3], tol: f64, what: &str) {
         for ax in 0..3 {
             assert!((a[ax] - b[ax]).abs() <= tol, "{what}: {a:?} against {b:?}");
@@ -572,12 +582,7 @@ mod tests {
     /// and pushes nothing; none beyond the activation distance. Its rate bound is `k_c / m`.
     #[test]
     fn the_contact_force_is_k_c_times_the_compression_along_the_offset() {
-        let contact = Contact::new(&ContactConfig {
-            stiffness: 300.0,
-            activation_distance: 8.0,
-            rest_length: 6.0,
-            ..ContactConfig::default()
-        });
+        let contact = k300_rest6(8.0);
         let d = [2.0, -3.0, 6.0]; // l = 7 > rest: exists, pushes nothing
         assert_eq!(contact.force(d, 7.0), Some([0.0; 3]));
         // l = 4.5; no component is ±1, where × and ÷ by it would agree.
@@ -616,12 +621,7 @@ mod tests {
         let c = [1.0, -2.0, 0.5];
         let at = |o: [f64; 3]| [c[0] + o[0], c[1] + o[1], c[2] + o[2]];
         let blocks_of = |activation_distance: f64, offsets: &[[f64; 3]]| {
-            let contact = Contact::new(&ContactConfig {
-                stiffness: 300.0,
-                activation_distance,
-                rest_length: 6.0,
-                ..ContactConfig::default()
-            });
+            let contact = k300_rest6(activation_distance);
             let mut x0: Vec<[f64; 3]> = offsets.iter().map(|&o| at(o)).collect();
             x0.push(c);
             let (x0, _) = stepped(&x0, &vec![[0.0; 3]; x0.len()], h);
@@ -695,12 +695,7 @@ mod tests {
     /// energy is ½ k_c (r − l)² over the springs that push; the rate bound k_c / m.
     #[test]
     fn the_contact_term_is_the_contact_law() {
-        let contact = Contact::new(&ContactConfig {
-            stiffness: 300.0,
-            activation_distance: 8.0,
-            rest_length: 6.0,
-            ..ContactConfig::default()
-        });
+        let contact = k300_rest6(8.0);
         let term: &dyn ForceTerm = &contact;
         assert_eq!(term.acceleration(), [0.0; 3]);
         let c = [1.0, -2.0, 0.5];
@@ -712,15 +707,12 @@ mod tests {
             [0.0, 0.0, -9.0],
         ];
         let n = offsets.len();
-        let mut x = crate::integrate::zeros3(n + 1);
-        for (p, o) in offsets.iter().enumerate() {
-            for ax in 0..3 {
-                x[ax][p] = c[ax] + o[ax];
-            }
-        }
-        for ax in 0..3 {
-            x[ax][n] = c[ax];
-        }
+        let mut pts: Vec<[f64; 3]> = offsets
+            .iter()
+            .map(|o| [0, 1, 2].map(|a| c[a] + o[a]))
+            .collect();
+        pts.push(c);
+        let (x, _) = stepped(&pts, &vec![[0.0; 3]; n + 1], 0.0);
         let v = crate::integrate::zeros3(n + 1);
         let mut f_term = crate::integrate::zeros3(n + 1);
         let mut f_law = crate::integrate::zeros3(n + 1);
@@ -770,12 +762,7 @@ mod tests {
         assert_eq!(term.rates(2.0), (150.0, 0.0));
         // With the activation distance (5) below the rest length: a particle exactly at 5 has
         // no spring, one at 4 pushes with ½ k_c (6 − 4)².
-        let short = Contact::new(&ContactConfig {
-            stiffness: 300.0,
-            activation_distance: 5.0,
-            rest_length: 6.0,
-            ..ContactConfig::default()
-        });
+        let short = k300_rest6(5.0);
         let mut x = crate::integrate::zeros3(3);
         x[1][0] = 5.0;
         x[2][1] = -4.0;
@@ -787,12 +774,7 @@ mod tests {
     /// reactions, and the count is the number of springs that exist.
     #[test]
     fn add_forces_is_each_particles_own_force_and_the_ball_their_reaction() {
-        let contact = Contact::new(&ContactConfig {
-            stiffness: 300.0,
-            activation_distance: 8.0,
-            rest_length: 6.0,
-            ..ContactConfig::default()
-        });
+        let contact = k300_rest6(8.0);
         // Below the parallel threshold in one chunk and in two, and above it in three.
         for n in [9, CHUNK + 300, crate::par::PARALLEL_THRESHOLD + CHUNK + 5] {
             // Particles on a wavy line through the ball, 0.003 apart, so that the chunk
