@@ -10,7 +10,7 @@
 //! their mask selects, and intrinsics in a module built only for AVX-512F targets.)
 #![allow(unsafe_code)]
 
-use super::kernel::{Both, SpringRow, Src, Tgt};
+use super::kernel::{Both, SpringRow, Tgt};
 use std::arch::x86_64::*;
 
 /// Lanes t..t + 8 of `s`.
@@ -84,26 +84,6 @@ impl Wide for Both<'_> {
             };
             stm(self.0[a], t, m, s);
             stm(self.1[a], t, m, d);
-        }
-    }
-}
-
-impl Wide for Src<'_> {
-    #[inline(always)]
-    fn put8(&mut self, t: usize, f: [__m512d; 3]) {
-        for (a, f) in f.into_iter().enumerate() {
-            // SAFETY: as for `Both`.
-            let s = unsafe { _mm512_add_pd(ld(self.0[a], t), f) };
-            st(self.0[a], t, s);
-        }
-    }
-
-    #[inline(always)]
-    fn put_masked(&mut self, t: usize, f: [__m512d; 3], m: __mmask8) {
-        for (a, f) in f.into_iter().enumerate() {
-            // SAFETY: as for `Both`.
-            let s = unsafe { _mm512_add_pd(ldm(self.0[a], t, m), f) };
-            stm(self.0[a], t, m, s);
         }
     }
 }

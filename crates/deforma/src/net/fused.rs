@@ -18,7 +18,7 @@
 
 use rayon::prelude::*;
 
-use super::kernel::{spring_row, Both, Sink, SpringRow, Src, Tgt};
+use super::kernel::{spring_row, Both, Sink, SpringRow, Tgt};
 use super::real::{Real, RowBuf};
 use super::sweep::{FusedReport, Up};
 use super::update::{update_row, WriteBack};
@@ -372,7 +372,7 @@ impl Net {
                 if rt >= self.ny || (r < b0 && (rt < b0 || rt >= b1)) {
                     continue;
                 }
-                self.family_row(band, up, r, rt, b0, b1, &rows);
+                self.family_row(band, up, r, rt, b0, &rows);
             }
             if r >= b0 {
                 let sum = &mut sums[r - b0];
@@ -402,7 +402,6 @@ impl Net {
         r: usize,
         rt: usize,
         b0: usize,
-        b1: usize,
         rows: &Rows<R>,
     ) {
         let nx = self.nx as isize;
@@ -415,14 +414,21 @@ impl Net {
         let len = i1 - i0;
         let j0 = (i0 as isize + di) as usize;
         let fam = &self.families[up.fam];
-        // Alive mask: bit of column i0 + t at the source, or of column j0 + t at the upper end
-        // for families stored pointing down. Only built for rows that have broken springs.
-        let (brow, bcol0) = if up.bit_at_target { (rt, j0) } else { (r, i0) };
+        // Alive mask: the bit of column t in the row that stores the family's springs, the
+        // source row, or the upper row for families stored pointing down. Every family has
+        // di ≥ 0 ([`SpringFamily::di`]), so the stored end's columns start at 0: i0 = 0 where the
+        // source stores the bits, j0 = 0 where the upper end does. Only built for rows that
+        // have broken springs.
+        debug_assert_eq!(
+            if up.bit_at_target { j0 } else { i0 },
+            0,
+            "a family with di < 0"
+        );
+        let brow = if up.bit_at_target { rt } else { r };
         let intact = fam.row_broken[brow] == 0;
         if !intact {
             let words = &fam.alive[brow * fam.wpr..(brow + 1) * fam.wpr];
-            for (t, m) in band.mask[..len].iter_mut().enumerate() {
-                let c = bcol0 + t;
+            for (c, m) in band.mask[..len].iter_mut().enumerate() {
                 *m = if (words[c >> 6] >> (c & 63)) & 1 == 1 {
                     R::ONE
                 } else {
@@ -430,8 +436,6 @@ impl Net {
                 };
             }
         }
-        let p0 = r * self.nx + i0;
-        let q0 = rt * self.nx + j0;
         let (pr, qr) = (rows.row(r), rows.row(rt));
         let sp = |a: usize| &pr[a][i0..i0 + len];
         let sq = |a: usize| &qr[a][j0..j0 + len];
@@ -446,7 +450,12 @@ impl Net {
             limit: self.break_force,
         };
         let axial = self.damping_mode == DampingMode::Axial;
-        let (src_in, tgt_in) = (r >= b0, rt >= b0 && rt < b1);
+        // The source row is this band's, or a ghost row below it (whose springs the caller
+        // passes only when they reach into the band). The far row is always given its forces:
+        // past the band's top (rt = b1 or b1 + 1, from its last two rows) they land in the ring
+        // slot of a row already done (integrated, or a ghost row) and cleared, which nothing
+        // reads before the next step clears the ring.
+        let src_in = r >= b0;
         let over = if rt == r {
             // Both ends in this row: the far ends' forces go to a row of their own (`h`, added
             // in at integration), so the two ends never alias and the loop vectorises.
@@ -478,11 +487,10 @@ impl Net {
                 &mut ty[j0..j0 + len],
                 &mut tz[j0..j0 + len],
             ];
-            match (src_in, tgt_in) {
-                (true, true) => R::both(&args, intact, axial, Both(src, tgt)),
-                (true, false) => R::src(&args, intact, axial, Src(src)),
-                (false, true) => R::tgt(&args, intact, axial, Tgt(tgt)),
-                (false, false) => false,
+            if src_in {
+                R::both(&args, intact, axial, Both(src, tgt))
+            } else {
+                R::tgt(&args, intact, axial, Tgt(tgt))
             }
         };
         if src_in && over {
@@ -498,8 +506,7 @@ impl Net {
                 ];
                 let l = super::spring::length(d);
                 if (intact || band.mask[t] > R::ZERO) && law.tears(l, up.rest, self.break_force) {
-                    let src = if up.bit_at_target { q0 + t } else { p0 + t };
-                    band.over.push((up.fam, src));
+                    band.over.push((up.fam, brow * self.nx + t));
                 }
             }
         }
@@ -616,8 +623,6 @@ impl<R> Rows<'_, R> {
 pub(super) trait Lanes: Real {
     /// Forces on both ends.
     fn both(a: &SpringRow<Self>, intact: bool, axial: bool, sink: Both<Self>) -> bool;
-    /// Forces on the source ends only.
-    fn src(a: &SpringRow<Self>, intact: bool, axial: bool, sink: Src<Self>) -> bool;
     /// Forces on the far ends only.
     fn tgt(a: &SpringRow<Self>, intact: bool, axial: bool, sink: Tgt<Self>) -> bool;
 }
@@ -625,10 +630,6 @@ pub(super) trait Lanes: Real {
 impl Lanes for f64 {
     #[inline(always)]
     fn both(a: &SpringRow, intact: bool, axial: bool, sink: Both) -> bool {
-        wide(a, intact, axial, sink)
-    }
-    #[inline(always)]
-    fn src(a: &SpringRow, intact: bool, axial: bool, sink: Src) -> bool {
         wide(a, intact, axial, sink)
     }
     #[inline(always)]
@@ -640,10 +641,6 @@ impl Lanes for f64 {
 impl Lanes for f32 {
     #[inline(always)]
     fn both(a: &SpringRow<f32>, intact: bool, axial: bool, sink: Both<f32>) -> bool {
-        portable(a, intact, axial, sink)
-    }
-    #[inline(always)]
-    fn src(a: &SpringRow<f32>, intact: bool, axial: bool, sink: Src<f32>) -> bool {
         portable(a, intact, axial, sink)
     }
     #[inline(always)]

@@ -32,8 +32,6 @@ pub(super) trait Sink<R = f64> {
 
 /// Added at the source end, subtracted at the far end.
 pub(super) struct Both<'a, R = f64>(pub(super) [&'a mut [R]; 3], pub(super) [&'a mut [R]; 3]);
-/// Source end only (the far end lies in another band).
-pub(super) struct Src<'a, R = f64>(pub(super) [&'a mut [R]; 3]);
 /// Far end only (a halo row: the source lies in the band below).
 pub(super) struct Tgt<'a, R = f64>(pub(super) [&'a mut [R]; 3]);
 
@@ -57,15 +55,6 @@ impl<R: Real> Sink<R> for Both<'_, R> {
         for a in 0..3 {
             self.0[a][t] += f[a];
             self.1[a][t] -= f[a];
-        }
-    }
-}
-
-impl<R: Real> Sink<R> for Src<'_, R> {
-    #[inline(always)]
-    fn put(&mut self, t: usize, f: [R; 3]) {
-        for a in 0..3 {
-            self.0[a][t] += f[a];
         }
     }
 }

@@ -39,7 +39,9 @@ pub enum SpringKind {
 /// Which springs of the family are still whole is one bit per source node.
 #[derive(Debug, Clone)]
 pub struct SpringFamily {
-    /// Offset along i.
+    /// Offset along i: never negative (each spring is stored at its end with the smaller i,
+    /// or the lower j where both ends share i). The sweeps rely on it: the stored ends'
+    /// columns start at 0.
     pub di: isize,
     /// Offset along j.
     pub dj: isize,
