@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # Mutation testing of the physics core with cargo-mutants (`cargo install cargo-mutants`).
-#   scripts/mutants.sh [--lib] [--test NAME]... [--shard K/N] [--resume] [--in-diff FILE] [FILE...]
+#   scripts/mutants.sh [--lib] [--test NAME]... [--only FILTER]... [--shard K/N] [--resume]
+#                      [--in-diff FILE] [FILE...]
 # Runs the mutants of FILE... (default: the core files listed below) against the library's
 # tests, excluding the equivalent mutants of scripts/mutants-skip.txt, and writes its results
 # under mutants.out/ (caught.txt, missed.txt, ...). Builds with the `mutants` profile
 # (Cargo.toml: incremental, the library unoptimised, its dependencies optimised). --lib builds
 # and runs only the unit tests beside the code, --test NAME (repeatable) that integration test
-# too; each is passed to every cargo call (`--cargo-arg`), so a mutant rebuilds only those
+# too; --only FILTER (repeatable) runs only the tests whose names contain a FILTER (the fast
+# ones of a slow binary; given to the test binaries, so --lib's tests are filtered too).
+# --lib and --test go to every cargo call (`--cargo-arg`), so a mutant rebuilds only those
 # binaries: with --lib about 2 s of build and 1-2 s of tests on 2 cores (it was 27 s when the
 # build made every test binary). With neither, every test of the library is built and runs
 # (a minute or more a mutant). --shard K/N runs the K-th of N slices, for several
@@ -18,11 +21,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 args=(-p deforma --timeout 300 --profile mutants)
 tests=()
+only=()
 files=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --lib) tests+=(--cargo-arg=--lib); shift ;;
     --test) tests+=("--cargo-arg=--test=$2"); shift 2 ;;
+    --only) only+=("$2"); shift 2 ;;
     --shard) args+=(--shard "$2"); shift 2 ;;
     --resume) args+=(--iterate); shift ;;
     --in-diff) args+=(--in-diff "$2"); shift 2 ;;
@@ -46,4 +51,7 @@ while IFS= read -r re; do
   case "$re" in ''|'#'*) continue ;; esac
   args+=(--exclude-re "$re")
 done < scripts/mutants-skip.txt
+if [ ${#only[@]} -gt 0 ]; then
+  exec cargo mutants "${args[@]}" ${tests[@]+"${tests[@]}"} -- -- "${only[@]}"
+fi
 exec cargo mutants "${args[@]}" ${tests[@]+"${tests[@]}"}

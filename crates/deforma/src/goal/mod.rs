@@ -752,3 +752,6 @@ impl Single {
         rep
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -152,7 +152,7 @@ impl Net {
             let o = offset(up, nx);
             let len = n - o;
             let fam = &self.families[up.fam];
-            let mask: &[R] = if fam.row_broken.iter().all(|&b| b == 0) {
+            let mask: &[R] = if !fam.row_cut.contains(&true) {
                 &flat.valid[u][..len]
             } else {
                 self.alive_mask(up, &flat.valid[u][..len], &mut flat.mask[..len]);
@@ -308,7 +308,7 @@ impl Net {
                 m.fill(R::ZERO);
                 continue;
             }
-            if fam.row_broken[brow] == 0 {
+            if !fam.row_cut[brow] {
                 m.copy_from_slice(ok);
                 continue;
             }

@@ -425,7 +425,7 @@ impl Net {
             "a family with di < 0"
         );
         let brow = if up.bit_at_target { rt } else { r };
-        let intact = fam.row_broken[brow] == 0;
+        let intact = !fam.row_cut[brow];
         if !intact {
             let words = &fam.alive[brow * fam.wpr..(brow + 1) * fam.wpr];
             for (c, m) in band.mask[..len].iter_mut().enumerate() {

@@ -289,7 +289,7 @@ fn one_scratch_serves_nets_of_any_shape_and_size() {
     for j in 0..20 {
         every_row.0.families[0].cut(j % 19, j);
     }
-    assert!(every_row.0.families[0].row_broken.iter().all(|&b| b > 0));
+    assert!(every_row.0.families[0].row_cut.iter().all(|&b| b));
     nets.push(every_row);
     // Families only along rows (the net's family list is public): no spring points up.
     let mut rows_only = setup_net([20, 20], ssb, DampingMode::Relative, false);

@@ -39,9 +39,7 @@ pub enum SpringKind {
 /// Which springs of the family are still whole is one bit per source node.
 #[derive(Debug, Clone)]
 pub struct SpringFamily {
-    /// Offset along i: never negative (each spring is stored at its end with the smaller i,
-    /// or the lower j where both ends share i). The sweeps rely on it: the stored ends'
-    /// columns start at 0.
+    /// Offset along i, never negative: the sweeps rely on it (stored ends from column 0).
     pub di: isize,
     /// Offset along j.
     pub dj: isize,
@@ -54,8 +52,8 @@ pub struct SpringFamily {
     alive: Vec<u64>,
     /// Words per row.
     wpr: usize,
-    /// Broken springs per source row (a row with none takes the unmasked fast path).
-    row_broken: Vec<u32>,
+    /// Whether a spring from each source row was cut (a row with none takes the fast path).
+    row_cut: Vec<bool>,
 }
 
 impl SpringFamily {
@@ -69,7 +67,7 @@ impl SpringFamily {
     /// are alive.
     #[inline]
     pub(crate) fn row_intact(&self, j: usize) -> bool {
-        self.row_broken[j] == 0
+        !self.row_cut[j]
     }
 
     /// Live springs in this family.
@@ -81,7 +79,7 @@ impl SpringFamily {
     pub fn cut(&mut self, i: usize, j: usize) {
         if self.is_alive(i, j) {
             self.alive[j * self.wpr + (i >> 6)] &= !(1u64 << (i & 63));
-            self.row_broken[j] += 1;
+            self.row_cut[j] = true;
         }
     }
 }
@@ -172,7 +170,7 @@ impl Net {
                     kind,
                     alive,
                     wpr,
-                    row_broken: vec![0; ny],
+                    row_cut: vec![false; ny],
                 }
             })
             .collect();
