@@ -15,11 +15,13 @@
 # (a minute or more a mutant). --shard K/N runs the K-th of N slices, for several
 # machines or runs; --resume skips the mutants an earlier run here caught (cargo-mutants'
 # --iterate), so a stopped run goes on where it was; --in-diff FILE only the mutants of the
-# lines a diff (`git diff main > FILE`) touches, as before each submission. Other options
+# lines a diff (`git diff main > FILE`) touches, as before each submission; --timeout S
+# (default 300) stops a mutant's tests after S seconds (a mutant that hangs them). Other options
 # (--list, -j N, ...) go to cargo-mutants.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-args=(-p deforma --timeout 300 --profile mutants)
+timeout=300
+args=(-p deforma --profile mutants)
 tests=()
 only=()
 files=()
@@ -28,6 +30,7 @@ while [ $# -gt 0 ]; do
     --lib) tests+=(--cargo-arg=--lib); shift ;;
     --test) tests+=("--cargo-arg=--test=$2"); shift 2 ;;
     --only) only+=("$2"); shift 2 ;;
+    --timeout) timeout=$2; shift 2 ;;
     --shard) args+=(--shard "$2"); shift 2 ;;
     --resume) args+=(--iterate); shift ;;
     --in-diff) args+=(--in-diff "$2"); shift 2 ;;
@@ -46,6 +49,7 @@ if [ ${#files[@]} -eq 0 ]; then
          crates/deforma/src/waves/spectrum.rs crates/deforma/src/waves/fft.rs crates/deforma/src/waves/trig.rs
          crates/deforma/src/waves/stream.rs)
 fi
+args+=(--timeout "$timeout")
 for f in "${files[@]}"; do args+=(--file "$f"); done
 while IFS= read -r re; do
   case "$re" in ''|'#'*) continue ;; esac

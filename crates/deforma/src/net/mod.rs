@@ -287,10 +287,8 @@ impl Net {
             size[r] += 1;
             held[r] |= self.pinned[p];
         }
-        let free: usize = (0..n)
-            .filter(|&r| size[r] > 0 && !held[r])
-            .map(|r| size[r])
-            .sum();
+        // Only roots have a size; the others add 0.
+        let free: usize = (0..n).filter(|&r| !held[r]).map(|r| size[r]).sum();
         if self.pinned.iter().any(|&p| p) {
             free
         } else {
@@ -426,12 +424,11 @@ impl Net {
         let (nx, ny, law, limit) = (self.nx, self.ny, self.law(), self.break_force);
         for (fi, fam) in self.families.iter().enumerate() {
             let (di, dj, rest, wpr) = (fam.di, fam.dj, fam.rest_length, fam.wpr);
+            // The far end's offset in the particle index. Bits of springs whose far end is off
+            // the grid are always clear, so every bit set has both ends on it.
+            let step = dj * nx as isize + di;
             let row = |j: usize| -> Vec<(usize, usize)> {
-                let jq = j as isize + dj;
                 let mut cut = Vec::new();
-                if jq < 0 || jq >= ny as isize {
-                    return cut;
-                }
                 for (w, &word) in fam.alive[j * wpr..(j + 1) * wpr].iter().enumerate() {
                     let mut bits = word;
                     while bits != 0 {
@@ -439,7 +436,7 @@ impl Net {
                         bits &= bits - 1;
                         let i = w * 64 + b;
                         let p = j * nx + i;
-                        let q = (jq as usize) * nx + (i as isize + di) as usize;
+                        let q = (p as isize + step) as usize;
                         let d = [x[0][q] - x[0][p], x[1][q] - x[1][p], x[2][q] - x[2][p]];
                         if law.tears(spring::length(d), rest, limit) {
                             cut.push((fi, p));
@@ -475,3 +472,6 @@ impl Net {
         n
     }
 }
+
+#[cfg(test)]
+mod tests;
