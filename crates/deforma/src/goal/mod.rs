@@ -141,8 +141,6 @@ pub struct GoalSim {
     single: Option<Box<Single>>,
     /// Springs over the break force at the start of the (sub-)step, removed at its end.
     pending_tear: Vec<(usize, usize)>,
-    /// Whether the last step is known to be finite (the fused step checks as it goes).
-    known_finite: bool,
     /// The divergence watch's sums of the state after the last fused sweep (saves a pass).
     fused_sums: Option<MonitorPart>,
     /// Whether the ball is held where it is (`ball.fixed`).
@@ -301,7 +299,6 @@ impl GoalSim {
             fused: FusedScratch::default(),
             single: (scene.sim.precision == Precision::F32).then(|| Box::new(Single::new(n))),
             pending_tear: Vec::new(),
-            known_finite: false,
             fused_sums: None,
             ball_fixed: b.fixed,
             extra_work: 0.0,
@@ -432,11 +429,9 @@ impl GoalSim {
         self.cg_residual = 0.0;
         self.impulses = 0;
         self.self_contacts = 0;
-        let has_extras = !self.forces.extra.is_empty();
         for k in 0..subs {
-            if has_extras {
-                self.prepare_extras(self.steps as f64 * self.dt + k as f64 * h);
-            }
+            // (Both extras stages do nothing without extra terms.)
+            self.prepare_extras(self.steps as f64 * self.dt + k as f64 * h);
             let swept = self.forces.contact.mode == ContactMode::Swept;
             if swept {
                 for (d, s) in self.x_prev.iter_mut().zip(&self.state.x) {
@@ -472,15 +467,9 @@ impl GoalSim {
                     &mut self.sweep,
                 );
             }
-            if has_extras {
-                self.finish_extras(h);
-            }
+            self.finish_extras(h);
             info.contacts = info.contacts.max(self.contacts);
-            let broke = self.tear();
-            if broke > 0 {
-                self.update_degrees();
-            }
-            info.broken += broke;
+            info.broken += self.tear();
         }
         // What the step reports: the most contact springs of any of its sub-steps.
         self.contacts = info.contacts;
@@ -499,12 +488,10 @@ impl GoalSim {
     /// Stage 2: forces and integration over `h`. The springs over the break force at the start
     /// of the sub-step (the positions the forces came from) are marked for stage 4.
     fn integrate(&mut self, h: f64) {
-        self.known_finite = false;
-        if !self.fused_path() {
-            self.state_edited();
-        }
         self.fused_sums = None;
         if self.integrator == Integrator::ImplicitEuler {
+            // Every path but the fused sweep changes the f64 state under the f32 copy.
+            self.state_edited();
             self.pending_tear = self.net.over_limit(&self.state.x);
             let sys = ImplicitSystem {
                 net: &self.net,
@@ -525,7 +512,7 @@ impl GoalSim {
             self.fused_symplectic(h);
             return;
         }
-        self.known_finite = false;
+        self.state_edited();
         self.pending_tear = self.net.over_limit(&self.state.x);
         let mut d = GoalDynamics {
             net: &self.net,
@@ -550,14 +537,11 @@ impl GoalSim {
         let ball = self.ball_position();
         self.forces.prepare(&self.state.x, &self.state.v);
         // Forces of the list on the ball itself (a hand holding it), from the step's start. Only
-        // the extra terms can have one; without them the ball's update is the contact springs'
-        // reactions alone, bit for bit as before the list existed.
+        // the extra terms can have one: without them it is +0, which leaves the contact
+        // springs' reactions as they are.
         let mut on_ball = [0.0; 3];
-        let has_extras = !self.forces.extra.is_empty();
-        if has_extras {
-            self.forces
-                .add_ball(&self.state.x, &self.state.v, n, &mut on_ball);
-        }
+        self.forces
+            .add_ball(&self.state.x, &self.state.v, n, &mut on_ball);
         let rep = match &mut self.single {
             None => self.net.fused_symplectic_step(
                 &mut self.state.x,
@@ -582,11 +566,7 @@ impl GoalSim {
         // A fixed ball (inverse mass 0) stays where it is; a free one always has w > 0.
         if w > 0.0 {
             for a in 0..3 {
-                let f = if has_extras {
-                    rep.ball_force[a] + on_ball[a]
-                } else {
-                    rep.ball_force[a]
-                };
+                let f = rep.ball_force[a] + on_ball[a];
                 let vn = self.state.v[a][n] + h * (f * w + g[a]);
                 self.state.v[a][n] = vn;
                 self.state.x[a][n] += h * vn;
@@ -599,13 +579,6 @@ impl GoalSim {
             sv: [0.0; 3],
         });
         self.pending_tear = rep.over_limit;
-        self.known_finite = rep.finite
-            && self
-                .state
-                .x
-                .iter()
-                .chain(&self.state.v)
-                .all(|a| a[n].is_finite());
     }
 
     /// The net's f64 state or its inverse masses were changed other than by the f32 sweep (an
@@ -647,26 +620,26 @@ impl GoalSim {
     /// allows, and self-collision's projection separates the pairs closer than the thickness
     /// ([`SelfCollision::project`]).
     fn finish_extras(&mut self, h: f64) {
-        let power = self.forces.extra_power(&self.state.v);
-        if power > 0.0 {
-            self.extra_work += h * power;
-        }
+        self.extra_work += h * self.forces.extra_power(&self.state.v).max(0.0);
         if let Some(c) = self.forces.self_collision_mut() {
             self.self_contacts += c.project(&mut self.state.x, &mut self.state.v, &self.inv_mass);
             self.state_edited();
             // The state moved after the sweep measured it.
             self.fused_sums = None;
-            self.known_finite = false;
         }
     }
 
-    /// Stage 4: tearing — the springs marked in stage 2 are removed in one pass.
+    /// Stage 4: tearing — the springs marked in stage 2 are removed in one pass (and the
+    /// particles' spring counts taken afresh if any were).
     fn tear(&mut self) -> usize {
         let marks = std::mem::take(&mut self.pending_tear);
         let k = self.net.cut_marked(&marks);
         self.pending_tear = marks;
         self.pending_tear.clear();
         self.broken += k;
+        if k != 0 {
+            self.update_degrees();
+        }
         k
     }
 

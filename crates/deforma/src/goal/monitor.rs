@@ -187,8 +187,6 @@ impl GoalSim {
     /// Stage 5: the checks of [`GoalSim::step`].
     pub(super) fn check(&mut self, h: f64) -> Result<(), SimError> {
         let mon = self.monitor;
-        // The fused step's own finiteness check must agree with the monitor's.
-        debug_assert!(!self.known_finite || !mon.nonfinite);
         if let Some(p) = mon.nonfinite.then(|| self.first_nonfinite()).flatten() {
             let (x, v) = (self.state.position(p), self.state.velocity(p));
             let (what, value) = if x.iter().all(|u| u.is_finite()) {

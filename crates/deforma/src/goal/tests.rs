@@ -228,13 +228,42 @@ fn the_energy_bound_is_twice_the_energy_at_the_rebase_plus_gravity_s_work() {
         what.contains("the fastest, particle 9 (i 3, j 1)"),
         "{what}"
     );
-    // Particle 15 (i 3, j 2) fastest by |v| though slower along x than particle 9.
-    let what = diverged(with_energy(
-        &base,
-        1.01 * bound,
-        9,
-        &[(15, [10.0, 60.0, 60.0])],
-    ));
+    // The speed the energy allows one particle: √(2 bound / m), the bound with particle 15's
+    // lead (it moves along g at 4: |g m v| dt).
+    let lead = 10.0 * base.net.node_mass * 4.0 * base.dt;
+    let vlim = (2.0 * (bound + 2.0 * lead) / base.net.node_mass).sqrt();
+    assert!(
+        what.contains(&format!("energy allows at most {vlim:.4e})")),
+        "{what}"
+    );
+    // Exactly at the bound is not over it: a particle of mass ½ at speed 2 has energy 1, and
+    // the bound of a still scene (nothing at the rebase, no work) is its floor, here set to 1.
+    let mut exact = sim_with(&[
+        "net.nodes=[6,5]",
+        "ball.velocity=[0,0,0]",
+        "net.node_mass=0.5",
+    ]);
+    exact.energy_floor = 1.0;
+    exact.rebase();
+    exact.state.v[1][9] = 2.0;
+    let h = exact.dt;
+    assert!(check_now(&mut exact, h).is_ok());
+    exact.state.v[1][9] = 2.0f64.next_up();
+    assert!(check_now(&mut exact, h).is_err());
+    // Particle 15 (i 3, j 2) the fastest by |v|², among others each of which would be the
+    // fastest by a wrong measure: 16 by 2 vx + vy² + vz² or 1 + vy² + vz², 20 by vx² + 2 vy +
+    // vz² (or with vz, or vy² − vz², or vx² − vy² + vz²), 8 by vx² vy² + vz², 10 by
+    // vx² + vy² vz². The ball lowered so far that their energy is under the bound's.
+    let fast = at_rest_lowered(2500.0);
+    let bound = 2.0 * 10.0 * big_m * 2500.0 + fast.energy_floor;
+    let many = [
+        (15, [800.0, 200.0, 200.0]),
+        (16, [0.0, 400.0, 500.0]),
+        (20, [840.0, 20.0, 20.0]),
+        (8, [600.0, 400.0, 0.0]),
+        (10, [0.0, 500.0, 500.0]),
+    ];
+    let what = diverged(with_energy(&fast, 1.01 * bound, 9, &many));
     assert!(
         what.contains("the fastest, particle 15 (i 3, j 2)"),
         "{what}"
@@ -278,7 +307,8 @@ fn gravity_s_lead_over_the_next_step_counts_in_the_energy_bound() {
 
 #[test]
 fn runaway_tearing_is_the_window_s_count_with_the_step_above_the_limit() {
-    let mut base = sim_with(&["net.nodes=[6,5]", "sim.integrator=explicit-euler"]);
+    // 20 × 20: 760 springs, of which 2 % (16) is more than the least count, 8.
+    let mut base = sim_with(&["net.nodes=[20,20]", "sim.integrator=explicit-euler"]);
     // Unknown until a step or a check asks.
     base.stability_limit = f64::NAN;
     let limit = base.limit();
@@ -300,7 +330,9 @@ fn runaway_tearing_is_the_window_s_count_with_the_step_above_the_limit() {
         other => panic!("expected runaway tearing, got {other:?}"),
     }
     assert!(with(many - 1, 1.5 * limit).is_ok());
+    assert_eq!(many, 16);
     assert!(with(many, 0.9 * limit).is_ok());
+    assert!(with(many, limit).is_ok(), "at the limit is not above it");
     assert!(with(10 * many, 0.9 * limit).is_ok());
     // The energy message tells whether the sub-step was above the limit.
     let energy = |h: f64| {
@@ -319,6 +351,10 @@ fn runaway_tearing_is_the_window_s_count_with_the_step_above_the_limit() {
         "{what}"
     );
     assert!(!energy(0.9 * limit).contains("stability limit"));
+    assert!(
+        !energy(limit).contains("stability limit"),
+        "at the limit is not above it"
+    );
 }
 
 // ---- One step against its scheme (mod.rs) ----
@@ -616,16 +652,38 @@ fn the_watch_measures_the_state_the_run_starts_from_and_not_later_edits_behind_i
 
 #[test]
 fn the_tearing_window_counts_the_springs_broken_in_its_last_steps() {
+    // The stretched springs, the ball far away and the net still: they tear at once, and
+    // nothing after them.
     let mut sim = pressed("symplectic-euler", &["sim.substeps=1"]);
+    let n = sim.net.len();
+    sim.edit_state(|s| {
+        for a in 0..3 {
+            s.v[a].fill(0.0);
+        }
+        s.x[2][n] = 1e6;
+    });
     let window = sim.tear_ring.len();
     assert_eq!(window, (TEAR_WINDOW / sim.dt).ceil() as usize);
     let mut broke = Vec::new();
     for _ in 0..window + 3 {
+        // While springs broke within the window the step takes the stability limit at its
+        // start (the tearing check's gate); otherwise it is left unknown (NaN).
+        let start = sim.clone();
         broke.push(sim.step().unwrap().broken);
+        if start.tear_sum > 0 {
+            let want = integrate::stable_step(start.integrator, &start.stiffness_bounds());
+            assert_eq!(sim.stability_limit(), want, "step {}", broke.len());
+        } else {
+            assert!(sim.stability_limit().is_nan(), "step {}", broke.len());
+        }
         let last: usize = broke.iter().rev().take(window).sum();
         assert_eq!(sim.tear_sum, last, "after step {}", broke.len());
     }
     assert!(broke[0] > 0, "the stretched springs tear at once");
+    assert!(
+        broke[1..].iter().all(|&b| b == 0),
+        "and only then: {broke:?}"
+    );
 }
 
 #[test]
@@ -692,4 +750,286 @@ fn auto_sub_steps_plan_explicit_euler_s_growth_over_the_horizon_set() {
         a >= 1 && b >= 50 * a,
         "{a} sub-steps for 0.05 s, {b} for 5 s"
     );
+}
+
+#[test]
+fn a_fixed_ball_stays_where_it_is_on_every_path() {
+    let paths = [
+        ("explicit-euler", "f64"),
+        ("symplectic-euler", "f64"),
+        ("symplectic-euler", "f32"),
+        ("rk4", "f64"),
+        ("implicit-euler", "f64"),
+    ];
+    for (integrator, precision) in paths {
+        let p = format!("sim.precision={precision}");
+        let mut sim = pressed(
+            integrator,
+            &["ball.fixed=true", "ball.velocity=[0,0,0]", &p],
+        );
+        let n = sim.net.len();
+        // (`pressed` moves the ball; a fixed one is still.)
+        for a in 0..3 {
+            sim.state.v[a][n] = 0.0;
+        }
+        let at = sim.ball_position();
+        sim.step().unwrap();
+        let what = format!("{integrator} in {precision}");
+        assert!(
+            sim.contacts() > 0,
+            "{what}: the net should press on the ball"
+        );
+        assert_eq!(sim.ball_position(), at, "{what}");
+        assert_eq!(sim.ball_velocity(), [0.0; 3], "{what}");
+        assert_eq!(sim.inv_mass[n], 0.0);
+    }
+}
+
+#[test]
+fn a_hand_on_the_ball_moves_it_on_every_explicit_path() {
+    // An anchor pulling the ball (and two net particles) towards points off to the side: the
+    // ball's acceleration is its contact reactions plus the anchor's pull over its mass.
+    use crate::forces::Anchor;
+    for (name, integrator) in [
+        ("explicit-euler", Integrator::ExplicitEuler),
+        ("symplectic-euler", Integrator::SymplecticEuler),
+        ("rk4", Integrator::Rk4),
+    ] {
+        let mut sim = pressed(name, &["net.break_force=inf"]);
+        let n = sim.net.len();
+        let anchor = Anchor {
+            particles: vec![n, 14, 21],
+            targets: vec![[300.0, -40.0, 90.0], [0.0, 0.0, 30.0], [-20.0, 5.0, 0.0]],
+            stiffness: 40.0,
+            damping: 0.3,
+        };
+        sim.add_term(Extra::Anchor(anchor.clone()));
+        let with_hand = |x: &Vec3s, v: &Vec3s| {
+            let mut a = accelerations(&sim, x, v);
+            for (&p, &t) in anchor.particles.iter().zip(&anchor.targets) {
+                let f = anchor.force([0, 1, 2].map(|k| x[k][p]), [0, 1, 2].map(|k| v[k][p]), t);
+                for k in 0..3 {
+                    a[k][p] += f[k] * sim.inv_mass[p];
+                }
+            }
+            a
+        };
+        let h = sim.dt / 2.0;
+        let (mut x, mut v) = (sim.state.x.clone(), sim.state.v.clone());
+        for _ in 0..2 {
+            (x, v) = match integrator {
+                Integrator::ExplicitEuler => {
+                    let a = with_hand(&x, &v);
+                    (axpy(&x, h, &v), axpy(&v, h, &a))
+                }
+                Integrator::SymplecticEuler => {
+                    let v1 = axpy(&v, h, &with_hand(&x, &v));
+                    (axpy(&x, h, &v1), v1)
+                }
+                _ => {
+                    let (k1x, k1v) = (v.clone(), with_hand(&x, &v));
+                    let (x2, v2) = (axpy(&x, h / 2.0, &k1x), axpy(&v, h / 2.0, &k1v));
+                    let (k2x, k2v) = (v2.clone(), with_hand(&x2, &v2));
+                    let (x3, v3) = (axpy(&x, h / 2.0, &k2x), axpy(&v, h / 2.0, &k2v));
+                    let (k3x, k3v) = (v3.clone(), with_hand(&x3, &v3));
+                    let (x4, v4) = (axpy(&x, h, &k3x), axpy(&v, h, &k3v));
+                    let k4v = with_hand(&x4, &v4);
+                    let mut xo = x.clone();
+                    let mut vo = v.clone();
+                    for k in 0..3 {
+                        for p in 0..=n {
+                            xo[k][p] += h / 6.0
+                                * (k1x[k][p] + 2.0 * k2x[k][p] + 2.0 * k3x[k][p] + v4[k][p]);
+                            vo[k][p] += h / 6.0
+                                * (k1v[k][p] + 2.0 * k2v[k][p] + 2.0 * k3v[k][p] + k4v[k][p]);
+                        }
+                    }
+                    (xo, vo)
+                }
+            };
+        }
+        sim.step().unwrap();
+        for k in 0..3 {
+            for p in 0..=n {
+                let what = format!("{name}: body {p}, axis {k}");
+                close(
+                    sim.state.x[k][p],
+                    x[k][p],
+                    1e-10,
+                    &format!("{what}, position"),
+                );
+                close(
+                    sim.state.v[k][p],
+                    v[k][p],
+                    1e-10,
+                    &format!("{what}, velocity"),
+                );
+            }
+        }
+    }
+}
+
+/// A wind with a gust of period 7 dt along +z and a little across, on the pressed net.
+fn windy(integrator: &str, substeps: &str) -> GoalSim {
+    let mut sim = pressed(integrator, &["net.break_force=inf", substeps]);
+    let wind = crate::wind::WindConfig {
+        velocity: [30.0, -10.0, 400.0],
+        air_density: 1e-4,
+        lift: 0.4,
+        gust_amplitude: 0.6,
+        gust_period: 7.0 * sim.dt,
+        ..Default::default()
+    };
+    sim.set_wind(Some(&wind)).unwrap();
+    sim
+}
+
+#[test]
+fn the_wind_blows_at_each_sub_step_s_time() {
+    for integrator in ["explicit-euler", "symplectic-euler", "implicit-euler"] {
+        let mut sim = windy(integrator, "sim.substeps=3");
+        sim.step().unwrap();
+        sim.step().unwrap();
+        // The last sub-step of the second step starts at dt + 2 h.
+        let mut at = sim.forces.wind().unwrap().clone();
+        at.set_time(sim.dt + 2.0 * sim.dt / 3.0);
+        let got = sim.forces.wind().unwrap().air();
+        let want = at.air();
+        for a in 0..3 {
+            close(
+                got[a],
+                want[a],
+                1e-12,
+                &format!("{integrator}: air axis {a}"),
+            );
+        }
+    }
+}
+
+#[test]
+fn the_wind_is_taken_at_the_sub_step_s_start_and_its_work_counted() {
+    // Explicit paths take the wind's forces at the sub-step's state; implicit Euler at the
+    // positions with the net at rest (its right-hand side). The watch adds h max(0, P) with
+    // P the power of those forces at the new velocities.
+    for (integrator, moving) in [
+        ("explicit-euler", true),
+        ("rk4", true),
+        ("symplectic-euler", true),
+        ("implicit-euler", false),
+    ] {
+        let mut sim = windy(integrator, "sim.substeps=1");
+        let mut at = sim.forces.wind().unwrap().clone();
+        at.set_time(0.0);
+        at.prepare_at(&sim.state.x, moving.then_some(&sim.state.v));
+        sim.step().unwrap();
+        let wind = sim.forces.wind().unwrap();
+        let u = &sim.state.v;
+        let (got, want) = (wind.power(u), at.power(u));
+        assert!(
+            want.abs() > 1e-3,
+            "{integrator}: the wind should do work: {want}"
+        );
+        close(
+            got,
+            want,
+            1e-12,
+            &format!("{integrator}: the prepared wind's power"),
+        );
+        close(sim.extra_work, sim.dt * want.max(0.0), 1e-12, integrator);
+    }
+    // The wind does negative work on a net moving against it faster than it blows: none is
+    // counted.
+    let mut sim = windy("explicit-euler", "sim.substeps=1");
+    let n = sim.net.len();
+    for p in 0..n {
+        sim.state.v[2][p] = -3000.0;
+    }
+    sim.step().unwrap();
+    assert!(sim.forces.wind().unwrap().power(&sim.state.v) < 0.0);
+    assert_eq!(sim.extra_work, 0.0);
+}
+
+#[test]
+fn a_step_reports_its_solver_s_work_and_whether_the_ball_touched() {
+    let mut sim = pressed("implicit-euler", &["sim.cg_max_iterations=40"]);
+    sim.step().unwrap();
+    let it = sim.cg_iterations();
+    assert!(
+        (2..=80).contains(&it),
+        "two sub-steps of at most 40 iterations: {it}"
+    );
+    // Far from the net the ball touches nothing.
+    let mut far = sim_with(&["net.nodes=[6,5]", "ball.distance=1e6"]);
+    far.step().unwrap();
+    assert!(!far.touched() && far.contacts() == 0 && far.impulses() == 0);
+}
+
+#[test]
+fn swept_contact_stops_a_ball_that_travels_more_than_its_radius_in_a_sub_step() {
+    // In free flight (far from the net, no gravity) the ball travels |v| h a sub-step.
+    let base = sim_with(&[
+        "net.nodes=[6,5]",
+        "contact.mode=swept",
+        "ball.distance=1e5",
+        "sim.substeps=2",
+    ]);
+    let (r, h) = (base.ball.radius, base.dt / 2.0);
+    let at = |speed: f64| {
+        let mut sim = base.clone();
+        let n = sim.net.len();
+        sim.state.v[0][n] = 0.6 * speed;
+        sim.state.v[1][n] = 0.0;
+        sim.state.v[2][n] = -0.8 * speed;
+        sim.step()
+    };
+    assert!(at(0.99 * r / h).is_ok());
+    match at(1.01 * r / h) {
+        Err(SimError::Diverged {
+            step, time, what, ..
+        }) => {
+            assert_eq!((step, time), (1, base.dt), "the step that found it");
+            assert!(what.contains("travels at most its radius"), "{what}");
+        }
+        other => panic!("expected the swept bound's error, got {other:?}"),
+    }
+}
+
+#[test]
+fn swept_hits_are_counted_and_the_ball_has_touched() {
+    // The ball flies along −z at particle (i 3, j 2), at (20, 0, 0), and reaches it within
+    // the step: the sweep strikes it.
+    let mut sim = sim_with(&[
+        "net.nodes=[6,5]",
+        "contact.mode=swept",
+        "ball.distance=51",
+        "ball.velocity=[0,0,-2000]",
+    ]);
+    let n = sim.net.len();
+    sim.edit_state(|s| s.x[0][n] = 20.0);
+    sim.step().unwrap();
+    let hits = sim.impulses();
+    assert!((1..=n).contains(&hits), "{hits} impulses");
+    assert!(sim.touched());
+}
+
+#[test]
+fn self_collision_separates_the_net_and_counts_the_pairs() {
+    let mut sim = sim_with(&["net.nodes=[6,5]", "ball.distance=1e6"]);
+    sim.set_self_collision(Some(5.0)).unwrap();
+    let n = sim.net.len();
+    // Fold particle 7 (i 1, j 1) onto particle 22's place (i 4, j 3), 1 unit off it.
+    sim.edit_state(|s| {
+        for a in 0..3 {
+            s.x[a][7] = s.x[a][22];
+        }
+        s.x[2][7] += 1.0;
+    });
+    sim.step().unwrap();
+    let pairs = sim.self_contacts();
+    assert!((1..=n * (n - 1) / 2).contains(&pairs), "{pairs} pairs");
+    let d: f64 = (0..3)
+        .map(|a| (sim.state.x[a][7] - sim.state.x[a][22]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!(d > 1.0, "the pair should be pushed apart: {d}");
 }
