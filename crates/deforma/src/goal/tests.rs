@@ -568,6 +568,7 @@ fn each_explicit_step_is_its_scheme_on_the_brute_force_forces_and_tears_what_was
             );
             assert_eq!(info.broken, before - now.len(), "{name}");
             assert_eq!(sim.broken(), info.broken);
+
             assert_eq!(sim.substeps_taken(), 2);
             assert_eq!(sim.steps(), 1);
             assert_eq!(sim.time(), sim.dt);
@@ -983,6 +984,19 @@ fn swept_contact_stops_a_ball_that_travels_more_than_its_radius_in_a_sub_step() 
         sim.step()
     };
     assert!(at(0.99 * r / h).is_ok());
+    // Exactly one radius is allowed: with h = 2⁻¹⁰ s, a speed of 1024 r along z moves the
+    // ball by r exactly.
+    let mut exact = sim_with(&[
+        "net.nodes=[6,5]",
+        "contact.mode=swept",
+        "ball.distance=1e5",
+        "sim.dt=0.0009765625",
+    ]);
+    let n = exact.net.len();
+    exact.state.v[2][n] = -1024.0 * r;
+    let z = exact.state.x[2][n];
+    assert!(exact.step().is_ok());
+    assert_eq!(exact.state.x[2][n], z - r);
     match at(1.01 * r / h) {
         Err(SimError::Diverged {
             step, time, what, ..
@@ -1032,4 +1046,25 @@ fn self_collision_separates_the_net_and_counts_the_pairs() {
         .sum::<f64>()
         .sqrt();
     assert!(d > 1.0, "the pair should be pushed apart: {d}");
+}
+
+#[test]
+fn a_step_that_tears_leaves_the_spring_counts_of_the_torn_net() {
+    // Structural, border pinned: every free particle has 4 springs. Particle 14 pulled 2.5
+    // along +x stretches the spring from 13 past 150 / k (and compresses the one to 15): it
+    // tears in the step, and 13 and 14 are left with 3 — the fewest, which the stability
+    // bounds read.
+    let mut sim = sim_with(&[
+        "net.nodes=[6,5]",
+        "net.break_force=150",
+        "ball.distance=1e6",
+    ]);
+    assert_eq!((sim.deg_min, sim.deg_max), (4, 4));
+    sim.edit_state(|s| s.x[0][14] += 2.5);
+    let info = sim.step().unwrap();
+    assert_eq!(info.broken, 1);
+    assert_eq!((sim.deg_min, sim.deg_max), (3, 4));
+    let mut fresh = sim.clone();
+    fresh.update_degrees();
+    assert_eq!(sim.stiffness_bounds(), fresh.stiffness_bounds());
 }
