@@ -228,6 +228,13 @@ fn the_energy_bound_is_twice_the_energy_at_the_rebase_plus_gravity_s_work() {
         what.contains("the fastest, particle 9 (i 3, j 1)"),
         "{what}"
     );
+    // Particle 9's speed: the energy asked less particle 15's, ½ m |(3, 4, 4)|².
+    let m = base.net.node_mass;
+    let v9 = (2.0 * (1.01 * bound - 0.5 * m * 41.0) / m).sqrt();
+    assert!(
+        what.contains(&format!("moves at {v9:.4e} units/s")),
+        "{v9:.4e}: {what}"
+    );
     // The speed the energy allows one particle: √(2 bound / m), the bound with particle 15's
     // lead (it moves along g at 4: |g m v| dt).
     let lead = 10.0 * base.net.node_mass * 4.0 * base.dt;
