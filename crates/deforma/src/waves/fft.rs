@@ -677,3 +677,7 @@ type OutBlock<'a> = (
         &'a mut [f64],
     ),
 );
+
+#[cfg(test)]
+#[path = "fft_tests.rs"]
+mod tests;
