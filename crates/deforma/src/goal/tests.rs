@@ -25,6 +25,28 @@ fn close(got: f64, want: f64, tol: f64, what: &str) {
     );
 }
 
+/// The simulator's state against a reference, body by body: positions within `tol_x`,
+/// velocities within `tol_v` (relative, see `close`).
+fn assert_state(sim: &GoalSim, x: &Vec3s, v: &Vec3s, tol_x: f64, tol_v: f64, case: &str) {
+    for k in 0..3 {
+        for p in 0..=sim.net.len() {
+            let what = format!("{case}body {p}, axis {k}");
+            close(
+                sim.state.x[k][p],
+                x[k][p],
+                tol_x,
+                &format!("{what}, position"),
+            );
+            close(
+                sim.state.v[k][p],
+                v[k][p],
+                tol_v,
+                &format!("{what}, velocity"),
+            );
+        }
+    }
+}
+
 /// A gravity with three components, none ±1.
 const G: [f64; 3] = [0.4, -0.7, -9.81];
 
@@ -412,7 +434,23 @@ fn axpy(x: &Vec3s, h: f64, d: &Vec3s) -> Vec3s {
 
 /// One sub-step of `h` of the integrator's scheme on the brute-force accelerations.
 fn scheme(sim: &GoalSim, integrator: Integrator, x: &Vec3s, v: &Vec3s, h: f64) -> (Vec3s, Vec3s) {
-    let acc = |x: &Vec3s, v: &Vec3s| accelerations(sim, x, v);
+    scheme_of(
+        |x: &Vec3s, v: &Vec3s| accelerations(sim, x, v),
+        integrator,
+        x,
+        v,
+        h,
+    )
+}
+
+/// One sub-step of `h` of the integrator's scheme on the accelerations `acc`.
+fn scheme_of(
+    acc: impl Fn(&Vec3s, &Vec3s) -> Vec3s,
+    integrator: Integrator,
+    x: &Vec3s,
+    v: &Vec3s,
+    h: f64,
+) -> (Vec3s, Vec3s) {
     match integrator {
         Integrator::ExplicitEuler => (axpy(x, h, v), axpy(v, h, &acc(x, v))),
         Integrator::SymplecticEuler => {
@@ -550,23 +588,7 @@ fn each_explicit_step_is_its_scheme_on_the_brute_force_forces_and_tears_what_was
             assert_eq!(sim.contacts(), info.contacts);
             assert!(sim.touched());
             let tol = 1e-10;
-            for k in 0..3 {
-                for p in 0..=sim.net.len() {
-                    let what = format!("{name}, {damping}: body {p}, axis {k}");
-                    close(
-                        sim.state.x[k][p],
-                        x[k][p],
-                        tol,
-                        &format!("{what}, position"),
-                    );
-                    close(
-                        sim.state.v[k][p],
-                        v[k][p],
-                        tol,
-                        &format!("{what}, velocity"),
-                    );
-                }
-            }
+            assert_state(&sim, &x, &v, tol, tol, &format!("{name}, {damping}: "));
             // The second sub-step may tear more; the first sub-step's are among the dead.
             let now = live(&sim.net);
             assert!(
@@ -610,22 +632,7 @@ fn the_f32_sweep_is_the_symplectic_scheme_to_f32_rounding() {
     }
     let info = sim.step().unwrap();
     assert!(info.contacts > 0);
-    for k in 0..3 {
-        for p in 0..=sim.net.len() {
-            close(
-                sim.state.x[k][p],
-                x[k][p],
-                1e-5,
-                &format!("body {p} axis {k} position"),
-            );
-            close(
-                sim.state.v[k][p],
-                v[k][p],
-                1e-4,
-                &format!("body {p} axis {k} velocity"),
-            );
-        }
-    }
+    assert_state(&sim, &x, &v, 1e-5, 1e-4, "");
 }
 
 #[test]
@@ -719,22 +726,7 @@ fn the_f32_sweep_takes_an_edit_of_the_state_between_steps() {
         );
     }
     sim.step().unwrap();
-    for k in 0..3 {
-        for p in 0..=sim.net.len() {
-            close(
-                sim.state.x[k][p],
-                x[k][p],
-                1e-5,
-                &format!("body {p} axis {k} position"),
-            );
-            close(
-                sim.state.v[k][p],
-                v[k][p],
-                1e-4,
-                &format!("body {p} axis {k} velocity"),
-            );
-        }
-    }
+    assert_state(&sim, &x, &v, 1e-5, 1e-4, "");
 }
 
 #[test]
@@ -825,55 +817,10 @@ fn a_hand_on_the_ball_moves_it_on_every_explicit_path() {
         let h = sim.dt / 2.0;
         let (mut x, mut v) = (sim.state.x.clone(), sim.state.v.clone());
         for _ in 0..2 {
-            (x, v) = match integrator {
-                Integrator::ExplicitEuler => {
-                    let a = with_hand(&x, &v);
-                    (axpy(&x, h, &v), axpy(&v, h, &a))
-                }
-                Integrator::SymplecticEuler => {
-                    let v1 = axpy(&v, h, &with_hand(&x, &v));
-                    (axpy(&x, h, &v1), v1)
-                }
-                _ => {
-                    let (k1x, k1v) = (v.clone(), with_hand(&x, &v));
-                    let (x2, v2) = (axpy(&x, h / 2.0, &k1x), axpy(&v, h / 2.0, &k1v));
-                    let (k2x, k2v) = (v2.clone(), with_hand(&x2, &v2));
-                    let (x3, v3) = (axpy(&x, h / 2.0, &k2x), axpy(&v, h / 2.0, &k2v));
-                    let (k3x, k3v) = (v3.clone(), with_hand(&x3, &v3));
-                    let (x4, v4) = (axpy(&x, h, &k3x), axpy(&v, h, &k3v));
-                    let k4v = with_hand(&x4, &v4);
-                    let mut xo = x.clone();
-                    let mut vo = v.clone();
-                    for k in 0..3 {
-                        for p in 0..=n {
-                            xo[k][p] += h / 6.0
-                                * (k1x[k][p] + 2.0 * k2x[k][p] + 2.0 * k3x[k][p] + v4[k][p]);
-                            vo[k][p] += h / 6.0
-                                * (k1v[k][p] + 2.0 * k2v[k][p] + 2.0 * k3v[k][p] + k4v[k][p]);
-                        }
-                    }
-                    (xo, vo)
-                }
-            };
+            (x, v) = scheme_of(&with_hand, integrator, &x, &v, h);
         }
         sim.step().unwrap();
-        for k in 0..3 {
-            for p in 0..=n {
-                let what = format!("{name}: body {p}, axis {k}");
-                close(
-                    sim.state.x[k][p],
-                    x[k][p],
-                    1e-10,
-                    &format!("{what}, position"),
-                );
-                close(
-                    sim.state.v[k][p],
-                    v[k][p],
-                    1e-10,
-                    &format!("{what}, velocity"),
-                );
-            }
-        }
+        assert_state(&sim, &x, &v, 1e-10, 1e-10, &format!("{name}: "));
     }
 }
 
