@@ -817,7 +817,7 @@ fn a_hand_on_the_ball_moves_it_on_every_explicit_path() {
         let h = sim.dt / 2.0;
         let (mut x, mut v) = (sim.state.x.clone(), sim.state.v.clone());
         for _ in 0..2 {
-            (x, v) = scheme_of(&with_hand, integrator, &x, &v, h);
+            (x, v) = scheme_of(with_hand, integrator, &x, &v, h);
         }
         sim.step().unwrap();
         assert_state(&sim, &x, &v, 1e-10, 1e-10, &format!("{name}: "));
