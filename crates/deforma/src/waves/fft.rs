@@ -102,6 +102,21 @@ fn mode_number(i: usize, n: usize) -> Option<i64> {
     }
 }
 
+/// z σ with σ = (−1)^(mx + mz), the sign that moves the grid's origin to −L / 2 (σ is its own
+/// inverse, so it also takes σ back out).
+fn origin_signed(z: Complex64, mx: i64, mz: i64) -> Complex64 {
+    if mx.rem_euclid(2) == mz.rem_euclid(2) {
+        z
+    } else {
+        -z
+    }
+}
+
+/// Σ |ĥ(k, 0)|² = Σ |h₀(k) + conj h₀(−k)|² over the grid.
+fn energy_of(h0: &[Complex64], h0m: &[Complex64]) -> f64 {
+    h0.iter().zip(h0m).map(|(a, b)| (a + b).norm_sqr()).sum()
+}
+
 /// A standard normal draw (Box–Muller on two uniforms).
 fn normal(rng: &mut SplitMix64) -> f64 {
     let u1 = 1.0 - rng.next_f64(); // (0, 1]
@@ -153,15 +168,10 @@ impl SpectralSea {
                 };
                 let p = ix * nz + iz;
                 let q = ((nx - ix) % nx) * nz + (nz - iz) % nz;
-                let sigma = if (mx + mz).rem_euclid(2) == 0 {
-                    1.0
-                } else {
-                    -1.0
-                };
                 let k = kx[ix].hypot(kz[iz]);
                 let w = dispersion(k, spectrum.gravity, spectrum.depth);
-                h0[p] = raw[p] * sigma;
-                h0m[p] = raw[q].conj() * sigma;
+                h0[p] = origin_signed(raw[p], mx, mz);
+                h0m[p] = origin_signed(raw[q].conj(), mx, mz);
                 omega[p] = w;
                 if raw[p].norm_sqr() > 0.0 {
                     let a = 2.0 * raw[p].norm();
@@ -176,8 +186,7 @@ impl SpectralSea {
                 }
             }
         }
-        // Σ |ĥ(k, 0)|² = Σ |h₀(k) + conj h₀(−k)|².
-        let energy: f64 = h0.iter().zip(&h0m).map(|(a, b)| (a + b).norm_sqr()).sum();
+        let energy = energy_of(&h0, &h0m);
         modes.sort_by(|a, b| b.amplitude.total_cmp(&a.amplitude));
         let total: f64 = modes.iter().map(|m| m.amplitude * m.amplitude).sum();
         modes.truncate(MAX_POINT_MODES);
@@ -220,14 +229,10 @@ impl SpectralSea {
         let iz = mz.rem_euclid(nz as i64) as usize;
         let p = ix * nz + iz;
         let q = ((nx - ix) % nx) * nz + (nz - iz) % nz;
-        let sigma = if (mx + mz).rem_euclid(2) == 0 {
-            1.0
-        } else {
-            -1.0
-        };
         // A cos θ = 2 Re(h₀ e^{iθ}) with h₀ = A / 2.
-        self.h0[p] = Complex64::new(0.5 * amplitude * sigma, 0.0);
-        self.h0m[q] = Complex64::new(0.5 * amplitude * sigma, 0.0);
+        let half = Complex64::new(0.5 * amplitude, 0.0);
+        self.h0[p] = origin_signed(half, mx, mz);
+        self.h0m[q] = origin_signed(half, mx, mz);
         let k = [self.kx[ix], self.kz[iz]];
         let kn = k[0].hypot(k[1]);
         self.point_modes = vec![Mode {
@@ -243,12 +248,7 @@ impl SpectralSea {
         self.point_dropped = 0.0;
         self.amp_sum = amplitude;
         self.reach = self.choppiness * amplitude;
-        self.energy = self
-            .h0
-            .iter()
-            .zip(&self.h0m)
-            .map(|(a, b)| (a + b).norm_sqr())
-            .sum();
+        self.energy = energy_of(&self.h0, &self.h0m);
         self
     }
 
@@ -257,11 +257,12 @@ impl SpectralSea {
         let p = ix * self.n[1] + iz;
         let (s, c) = (self.omega[p] * t).sin_cos();
         let h = self.h0[p] * Complex64::new(c, -s) + self.h0m[p] * Complex64::new(c, s);
-        let sigma = match (mode_number(ix, self.n[0]), mode_number(iz, self.n[1])) {
-            (Some(a), Some(b)) if (a + b).rem_euclid(2) != 0 => -1.0,
-            _ => 1.0,
+        // h₀ and h₀₋ hold σ; ĥ is without it (the Nyquist rows have neither).
+        let h = match (mode_number(ix, self.n[0]), mode_number(iz, self.n[1])) {
+            (Some(a), Some(b)) => origin_signed(h, a, b),
+            _ => h,
         };
-        (h * sigma, self.omega[p])
+        (h, self.omega[p])
     }
 
     /// The wavenumber `[kx, kz]` of grid index `[ix, iz]`.

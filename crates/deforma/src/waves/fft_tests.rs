@@ -140,11 +140,19 @@ fn the_point_modes_sums_are_their_definitions() {
 #[test]
 fn a_single_mode_is_a_wave_travelling_along_its_wavenumber() {
     // Mode (mx, mz) alone, amplitude A: η = A cos(k·x − ω t) on every node of the map, with its
-    // partner −k making it real; Parseval: the mean of η² over the grid is A² / 2. Modes with a
-    // negative number on either axis, and (0, m) and (m, 0).
-    for (mx, mz) in [(2, 1), (-3, 2), (1, -3), (0, 2), (-4, 0)] {
+    // partner −k making it real, and with choppiness λ each node moved by −λ k̂ A sin(k·x − ω t)
+    // across; Parseval: the mean of η² over the grid is A² / 2. Modes with a negative number on
+    // either axis, and (0, m) and (m, 0); λ = 0 and λ ≠ 0.
+    for (mx, mz, lambda) in [
+        (2, 1, 0.0),
+        (-3, 2, 0.6),
+        (1, -3, 1.3),
+        (0, 2, 0.6),
+        (-4, 0, 0.0),
+        (-1, 3, 0.9),
+    ] {
         let a = 0.75;
-        let s = sea(0.0).single_mode(mx, mz, a);
+        let s = sea(lambda).single_mode(mx, mz, a);
         let [lx, lz] = s.size;
         let k = [TAU * mx as f64 / lx, TAU * mz as f64 / lz];
         let w = s.point_modes[0].omega;
@@ -159,7 +167,14 @@ fn a_single_mode_is_a_wave_travelling_along_its_wavenumber() {
             "({mx}, {mz}): energy {}",
             s.energy
         );
-        assert_eq!((s.amplitude_sum(), s.reach()), (a, 0.0));
+        assert_eq!((s.amplitude_sum(), s.reach()), (a, lambda * a));
+        let khat = [k[0] / k[0].hypot(k[1]), k[1] / k[0].hypot(k[1])];
+        for (c, kh) in s.point_modes[0].chop.iter().zip(khat) {
+            assert!(
+                (c - lambda * kh * a).abs() < 1e-15,
+                "({mx}, {mz}): chop {c}"
+            );
+        }
         let t = 2.3;
         let mut map = HeightMap::spectral(Arc::new(s));
         map.update(&[], t);
@@ -167,12 +182,19 @@ fn a_single_mode_is_a_wave_travelling_along_its_wavenumber() {
         for kz in 0..nz {
             for ix in 0..nx {
                 let [x, z] = map.rest_point(ix, kz);
-                let want = a * (k[0] * x + k[1] * z - w * t).cos();
-                let got = map.position(kz * nx + ix)[1];
-                assert!(
-                    (got - want).abs() < 1e-12,
-                    "({mx}, {mz}) at ({x}, {z}): {got} vs {want}"
-                );
+                let (sin, cos) = (k[0] * x + k[1] * z - w * t).sin_cos();
+                let want = [
+                    x - lambda * khat[0] * a * sin,
+                    a * cos,
+                    z - lambda * khat[1] * a * sin,
+                ];
+                let got = map.position(kz * nx + ix);
+                for c in 0..3 {
+                    assert!(
+                        (got[c] - want[c]).abs() < 1e-12,
+                        "({mx}, {mz}) at ({x}, {z}), axis {c}: {got:?} vs {want:?}"
+                    );
+                }
             }
         }
     }
