@@ -199,3 +199,25 @@ fn a_single_mode_is_a_wave_travelling_along_its_wavenumber() {
         }
     }
 }
+
+#[test]
+fn the_energy_is_the_sum_of_the_squared_coefficients_at_the_start() {
+    // Σ |ĥ(k, 0)|² over the grid, with every mode (and its partner) drawn: a sea whose modes
+    // pair h₀(k) with conj h₀(−k) at one index, where |a + b|² and |a − b|² differ.
+    for choppiness in [0.0, 0.8] {
+        let s = sea(choppiness);
+        let [nx, nz] = s.n;
+        let mut sum = 0.0;
+        for ix in 0..nx {
+            for iz in 0..nz {
+                sum += s.coefficient(ix, iz, 0.0).0.norm_sqr();
+            }
+        }
+        assert!(sum > 0.0);
+        assert!(
+            (s.energy - sum).abs() < 1e-13 * sum,
+            "{} vs {sum}",
+            s.energy
+        );
+    }
+}

@@ -281,3 +281,7 @@ pub fn spreading_norm(s: f64) -> f64 {
     }
     1.0 / (sum * h / 3.0)
 }
+
+#[cfg(test)]
+#[path = "spectrum_tests.rs"]
+mod tests;

@@ -329,3 +329,7 @@ pub fn normal_from_partials(dx: [f64; 3], dz: [f64; 3]) -> [f64; 3] {
         [0.0, 1.0, 0.0]
     }
 }
+
+#[cfg(test)]
+#[path = "wave_tests.rs"]
+mod tests;
