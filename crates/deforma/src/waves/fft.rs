@@ -442,7 +442,7 @@ impl SpectralField {
         let zero = Complex64::new(0.0, 0.0);
         // Every phase ωt within the fast sin/cos's domain (t below 1e5 / ω_max: hours of
         // simulated time for any sea), else the standard library's.
-        let fast = sea.omega_max * t.abs() <= trig::FAST_LIMIT;
+        let fast = fast_trig_covers(sea.omega_max, t);
         let finish = |local: &mut [Complex64], row: &mut [Complex64], s: &mut [Complex64]| {
             plan.process_with_scratch(local, s);
             stream::interleave(local, row, nz, used);
@@ -512,9 +512,7 @@ impl SpectralField {
         let spec = &self.spec;
         let plan = &self.plan_x;
         let scratch = plan.get_inplace_scratch_len();
-        // The gathered rows one cache line longer than Nx: at a power-of-two stride the
-        // column writes of a gather would all fall in one set of the L1 cache.
-        let stride = nx + 4;
+        let stride = gather_stride(nx);
         let [px, py, pz] = out.pos;
         let [qx, qy, qz] = out.normal;
         let block =
@@ -527,8 +525,7 @@ impl SpectralField {
                 let zs: [usize; ZBLOCK] = std::array::from_fn(|r| (k0 + r) % nz);
                 for (ix, row) in spec.chunks_exact(used * nz).enumerate() {
                     // The rows a few ix on (a thousand strided runs: the hardware does not).
-                    let ahead = (ix + PREFETCH) * used * nz + zs[0] * used;
-                    stream::prefetch(spec, ahead, ahead + nb * used);
+                    prefetch_gather(spec, ix, zs[0], nb, used, nz);
                     for (r, &z) in zs[..nb].iter().enumerate() {
                         for (f, v) in row[z * used..(z + 1) * used].iter().enumerate() {
                             buf[(f * nb + r) * stride + ix] = *v;
@@ -587,6 +584,31 @@ impl SpectralField {
             )
             .reduce(|| (f64::INFINITY, f64::NEG_INFINITY), join)
     }
+}
+
+/// Whether every phase ω t up to ω_max |t| is inside the fast sin/cos's domain
+/// ([`trig::FAST_LIMIT`]). Past it the fast reduction's error (the rounding of q · P1, about
+/// ulp(ω t)) is of the size of the phase's own rounding, which every result at that t carries
+/// either way: the choice keeps the stated bound, not a value a test of the sea can tell.
+#[inline]
+fn fast_trig_covers(omega_max: f64, t: f64) -> bool {
+    omega_max * t.abs() <= trig::FAST_LIMIT
+}
+
+/// The length of a gathered row in pass 2: one cache line longer than Nx, so that at a
+/// power-of-two Nx the column writes of a gather do not all fall in one set of the L1 cache
+/// (a layout for speed: the rows are read only to Nx).
+#[inline]
+fn gather_stride(nx: usize) -> usize {
+    nx + 4
+}
+
+/// Asks the cache for the fields pass 2's gather will read `PREFETCH` rows after row `ix`:
+/// `nb` nodes from node `z0` on (a hint: it changes no value).
+#[inline(always)]
+fn prefetch_gather(spec: &[Complex64], ix: usize, z0: usize, nb: usize, used: usize, nz: usize) {
+    let ahead = (ix + PREFETCH) * used * nz + z0 * used;
+    stream::prefetch(spec, ahead, ahead + nb * used);
 }
 
 /// One task's working rows in pass 1.

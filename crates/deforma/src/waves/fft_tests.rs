@@ -221,3 +221,15 @@ fn the_energy_is_the_sum_of_the_squared_coefficients_at_the_start() {
         );
     }
 }
+
+#[test]
+fn a_field_debugs_as_its_grid() {
+    // The FFT plans and the spectra buffer are left out; the grid names the field.
+    let field = SpectralField::new(Arc::new(sea(0.5)));
+    let shown = format!("{field:?}");
+    assert!(
+        shown.starts_with("SpectralField { n: [10, 7], size: ["),
+        "{shown}"
+    );
+    assert!(shown.ends_with(", .. }"), "{shown}");
+}
