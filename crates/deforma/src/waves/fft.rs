@@ -587,9 +587,10 @@ impl SpectralField {
 }
 
 /// Whether every phase ω t up to ω_max |t| is inside the fast sin/cos's domain
-/// ([`trig::FAST_LIMIT`]). Past it the fast reduction's error (the rounding of q · P1, about
-/// ulp(ω t)) is of the size of the phase's own rounding, which every result at that t carries
-/// either way: the choice keeps the stated bound, not a value a test of the sea can tell.
+/// ([`trig::FAST_LIMIT`]). Just past it the fast reduction's error (the rounding of q · P1,
+/// about ulp(ω t)) is of the size of the phase's own rounding, which every result at that t
+/// carries either way; far past it (ω t ≳ 1e15) the reduced argument leaves the series'
+/// interval and the results are wrong, so the standard library's sin/cos is used.
 #[inline]
 fn fast_trig_covers(omega_max: f64, t: f64) -> bool {
     omega_max * t.abs() <= trig::FAST_LIMIT

@@ -233,3 +233,25 @@ fn a_field_debugs_as_its_grid() {
     );
     assert!(shown.ends_with(", .. }"), "{shown}");
 }
+
+#[test]
+fn the_surface_stays_within_its_amplitudes_at_any_time() {
+    // |η| ≤ Σ (|h₀| + |h₀₋|) whatever the phases: past the fast sin/cos's domain (ω_max t up
+    // to 1e19, where its reduction would leave |r| far above π/4) the standard library's is
+    // used, so the heights stay finite and bounded.
+    let s = sea(0.6);
+    let bound: f64 =
+        s.h0.iter()
+            .zip(&s.h0m)
+            .map(|(a, b)| a.norm() + b.norm())
+            .sum();
+    let w = s.omega_max;
+    let mut map = HeightMap::spectral(Arc::new(s));
+    for wt in [3.0, 9e4, 1e12, 1e17, 1e19] {
+        map.update(&[], wt / w);
+        for i in 0..map.nx * map.nz {
+            let y = map.position(i)[1];
+            assert!(y.abs() <= bound, "ω_max t = {wt}: η = {y}, bound {bound}");
+        }
+    }
+}
