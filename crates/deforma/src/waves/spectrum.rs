@@ -85,25 +85,32 @@ pub fn group_speed(k: f64, g: f64, depth: Option<f64>) -> f64 {
     }
 }
 
-/// The wavenumber of angular frequency ω: the root of ω² = g k tanh(k h) (Newton from the
-/// deep-water root, which bounds it from below), or ω² / g in deep water.
+/// The wavenumber of angular frequency ω: the root of ω² = g k tanh(k h) (Newton's iteration on
+/// f(k) = g k tanh(k h) − ω² until a step changes nothing), or ω² / g in deep water.
 pub fn wavenumber_of(omega: f64, g: f64, depth: Option<f64>) -> f64 {
     let deep = omega * omega / g;
     let Some(h) = depth else { return deep };
-    // Start from the shallow-water root ω / √(g h) or the deep one, whichever is larger
-    // (the true root is above both), and iterate on f(k) = g k tanh(k h) − ω².
-    let mut k = deep.max(omega / (g * h).sqrt());
+    let mut k = newton_start(deep, omega, g, h);
     for _ in 0..100 {
         let th = (k * h).tanh();
         let f = g * k * th - omega * omega;
         let df = g * th + g * k * h * (1.0 - th * th);
         let next = k - f / df;
-        if (next - k).abs() <= 1e-15 * k {
-            return next;
+        if next == k {
+            break;
         }
         k = next;
     }
     k
+}
+
+/// Where [`wavenumber_of`]'s iteration starts: the larger of the deep-water root `deep` = ω² / g
+/// and the shallow-water one ω / √(g h), both below the true root. f is increasing for k > 0,
+/// and the iteration reaches the root from any start at or above the deep root (the tests run
+/// it from depth 0.05 to 10⁴ and ω from 0.5 to 90): the shallow root only saves steps.
+#[inline]
+fn newton_start(deep: f64, omega: f64, g: f64, h: f64) -> f64 {
+    deep.max(omega / (g * h).sqrt())
 }
 
 /// TMA's depth factor Φ(k h) = tanh²(k h) / (1 + 2 k h / sinh(2 k h)) (1 in deep water).
