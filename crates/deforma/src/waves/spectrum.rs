@@ -106,8 +106,9 @@ pub fn wavenumber_of(omega: f64, g: f64, depth: Option<f64>) -> f64 {
 
 /// Where [`wavenumber_of`]'s iteration starts: the larger of the deep-water root `deep` = ω² / g
 /// and the shallow-water one ω / √(g h), both below the true root. f is increasing for k > 0,
-/// and the iteration reaches the root from any start at or above the deep root (the tests run
-/// it from depth 0.05 to 10⁴ and ω from 0.5 to 90): the shallow root only saves steps.
+/// and the iteration reaches the root from any positive start (below the root a step moves
+/// right; far above it, where tanh(k h) is 1, one step lands on the deep root; the tests run it
+/// from depth 0.05 to 10⁴ and ω from 0.5 to 90): the start only saves steps.
 #[inline]
 fn newton_start(deep: f64, omega: f64, g: f64, h: f64) -> f64 {
     deep.max(omega / (g * h).sqrt())
@@ -278,15 +279,18 @@ fn wrap_angle(a: f64) -> f64 {
 pub fn spreading_norm(s: f64) -> f64 {
     const N: usize = 8192;
     let h = 2.0 * PI / N as f64;
-    let f = |i: usize| {
-        let th = -PI + i as f64 * h;
-        (0.5 * th).cos().abs().powf(2.0 * s)
-    };
+    let f = |i: usize| (0.5 * turn_angle(i, h)).cos().abs().powf(2.0 * s);
     let mut sum = f(0) + f(N);
     for i in 1..N {
         sum += if i % 2 == 1 { 4.0 } else { 2.0 } * f(i);
     }
     1.0 / (sum * h / 3.0)
+}
+
+/// The i-th of a turn's sample angles h apart, from −π.
+#[inline]
+fn turn_angle(i: usize, h: f64) -> f64 {
+    -PI + i as f64 * h
 }
 
 #[cfg(test)]
