@@ -559,6 +559,11 @@ impl ImplicitEuler {
             oy[a] = acc[1];
             oz[a] = acc[2];
         }
+        // A fixed ball's row is 0, as a pinned particle's is: its velocity is not solved for
+        // (its b and its preconditioner entry are 0), so its row must not enter the residual.
+        if mass[n] == 0.0 {
+            ball = [0.0; 3];
+        }
         ox[n] = ball[0];
         oy[n] = ball[1];
         oz[n] = ball[2];
@@ -863,5 +868,275 @@ mod tests {
             }
             assert_eq!(ie.b[ax][n], 0.0, "the ball's entry");
         }
+    }
+
+    /// A with every block written out: M, each live spring's `B (p_a − p_b)` in row a and its
+    /// opposite in row b (B from the law's block at `x`), each contact block between a particle
+    /// and the ball, each block to a fixed point; rows of pinned bodies (inverse mass 0, the
+    /// ball too) 0.
+    fn product_by_hand(
+        net: &Net,
+        forces: &ForceList,
+        inv_mass: &[f64],
+        x: &Vec3s,
+        h: f64,
+        p: &Vec3s,
+    ) -> Vec3s {
+        let n = net.len();
+        let at = |v: &Vec3s, i: usize| [v[0][i], v[1][i], v[2][i]];
+        let times = |b: &[f64], w: [f64; 3]| -> [f64; 3] {
+            let s = b[4] * (b[0] * w[0] + b[1] * w[1] + b[2] * w[2]);
+            std::array::from_fn(|k| b[3] * w[k] + s * b[k])
+        };
+        let mut q = zeros3(n + 1);
+        for i in 0..=n {
+            let m = if inv_mass[i] > 0.0 {
+                1.0 / inv_mass[i]
+            } else {
+                0.0
+            };
+            for k in 0..3 {
+                q[k][i] = m * p[k][i];
+            }
+        }
+        let law = net.law();
+        net.for_each_spring(|a, b, fam| {
+            let (xa, xb) = (at(x, a), at(x, b));
+            let blk =
+                law.jacobian_block(std::array::from_fn(|k| xb[k] - xa[k]), fam.rest_length, h);
+            let (pa, pb) = (at(p, a), at(p, b));
+            let bw = times(&blk, std::array::from_fn(|k| pa[k] - pb[k]));
+            for k in 0..3 {
+                q[k][a] += bw[k];
+                q[k][b] -= bw[k];
+            }
+        });
+        let mut points = PointBlocks::default();
+        points.clear(n + 1);
+        forces.add_blocks(x, n, h, &mut points);
+        let pball = at(p, n);
+        for a in 0..n {
+            let pa = at(p, a);
+            let bw = times(
+                &points.to_ball[a],
+                std::array::from_fn(|k| pa[k] - pball[k]),
+            );
+            let gw = times(&points.to_ground[a], pa);
+            for k in 0..3 {
+                q[k][a] += bw[k] + gw[k];
+                q[k][n] -= bw[k];
+            }
+        }
+        let gw = times(&points.to_ground[n], pball);
+        for k in 0..3 {
+            q[k][n] += gw[k];
+        }
+        for i in 0..=n {
+            if inv_mass[i] == 0.0 {
+                for qk in q.iter_mut() {
+                    qk[i] = 0.0;
+                }
+            }
+        }
+        q
+    }
+
+    /// [`bent_net`] with an anchor holding three particles (one of them pinned) and the ball to
+    /// fixed points: blocks to the ground beside the contact blocks.
+    fn anchored(mut forces: ForceList, n: usize) -> ForceList {
+        forces
+            .extra
+            .push(crate::forces::Extra::Anchor(crate::forces::Anchor {
+                particles: vec![70, 0, 140, n],
+                targets: vec![[0.0; 3]; 4],
+                stiffness: 40.0,
+                damping: 3.0,
+            }));
+        forces
+    }
+
+    fn norm(v: &Vec3s) -> f64 {
+        v.iter().flatten().map(|a| a * a).sum::<f64>().sqrt()
+    }
+
+    /// `apply` is A p with A written out block by block, on a vector with every entry set, with
+    /// the ball free and with the ball held fixed (its row, like a pinned particle's, is 0).
+    #[test]
+    fn the_product_is_the_mass_plus_every_block() {
+        let (net, x, mut inv_mass, forces) = bent_net();
+        let n = net.len();
+        let forces = anchored(forces, n);
+        let h = 1e-2;
+        let mut p = zeros3(n + 1);
+        for k in 0..3 {
+            for i in 0..=n {
+                p[k][i] = ((i * 7 + k * 3) as f64).cos();
+            }
+        }
+        for ball_fixed in [false, true] {
+            if ball_fixed {
+                inv_mass[n] = 0.0;
+            }
+            let sys = system(&net, &forces, &inv_mass);
+            let mut ie = ImplicitEuler::new(n + 1);
+            ie.prepare(&sys, &x, h);
+            assert!(
+                ie.active.len() > 3,
+                "contact and anchor blocks: {:?}",
+                ie.active
+            );
+            ie.apply(&sys, &p);
+            let want = product_by_hand(&net, &forces, &inv_mass, &x, h, &p);
+            let tol = 1e-13 * norm(&want);
+            for k in 0..3 {
+                for i in 0..=n {
+                    assert!(
+                        (ie.q[k][i] - want[k][i]).abs() <= tol,
+                        "ball fixed {ball_fixed}, particle {i} axis {k}: {} against {}",
+                        ie.q[k][i],
+                        want[k][i]
+                    );
+                }
+            }
+        }
+    }
+
+    /// One step: b is M v0 + h (the forces without damping: springs, contact, the anchor's
+    /// pull, gravity) on the free bodies; v1 solves A v1 = b to CG's tolerance, the report's
+    /// residual being the true one; x1 = x0 + h v1; and with nothing pinned or anchored the
+    /// momentum changes by gravity's impulse alone, to the residual's sum.
+    #[test]
+    fn a_step_solves_the_system_and_keeps_momentum() {
+        let (net, x, pinned_inv_mass, forces) = bent_net();
+        let n = net.len();
+        let h = 1e-2;
+        for (pinned, ball_fixed) in [(true, false), (false, false), (true, true)] {
+            let mut inv_mass = if pinned {
+                pinned_inv_mass.clone()
+            } else {
+                vec![10.0; n + 1]
+            };
+            if ball_fixed {
+                inv_mass[n] = 0.0;
+            }
+            let forces = if pinned {
+                anchored(forces.clone(), n)
+            } else {
+                forces.clone()
+            };
+            let sys = system(&net, &forces, &inv_mass);
+            let mut s = State {
+                x: x.clone(),
+                v: zeros3(n + 1),
+            };
+            for k in 0..3 {
+                for i in 0..=n {
+                    if inv_mass[i] > 0.0 {
+                        s.v[k][i] = 0.3 * ((i * 5 + k) as f64).sin();
+                    }
+                }
+            }
+            let (x0, v0) = (s.x.clone(), s.v.clone());
+            let mut ie = ImplicitEuler::new(n + 1);
+            let report = ie.step(&sys, &mut s, h);
+            // b by hand.
+            let mut f = zeros3(n + 1);
+            net.add_spring_forces(&x0, &zeros3(n + 1), &mut f);
+            let contacts = forces.add_forces(&x0, &zeros3(n + 1), n, &mut f);
+            assert!(contacts > 0);
+            assert_eq!(report.contacts, contacts);
+            let g = forces.acceleration();
+            let mut want_b = zeros3(n + 1);
+            for k in 0..3 {
+                for i in 0..=n {
+                    if inv_mass[i] > 0.0 {
+                        let m = 1.0 / inv_mass[i];
+                        want_b[k][i] = m * v0[k][i] + h * (f[k][i] + m * g[k]);
+                    }
+                }
+            }
+            let tol = 1e-13 * norm(&want_b);
+            for k in 0..3 {
+                for i in 0..=n {
+                    assert!(
+                        (ie.b[k][i] - want_b[k][i]).abs() <= tol,
+                        "b at {i} axis {k}"
+                    );
+                }
+            }
+            // The residual, before and after (ie keeps the step's blocks at x0).
+            let residual = |ie: &mut ImplicitEuler, v: &Vec3s| {
+                ie.apply(&sys, v);
+                let mut r = zeros3(n + 1);
+                for k in 0..3 {
+                    for i in 0..=n {
+                        r[k][i] = ie.b[k][i] - ie.q[k][i];
+                    }
+                }
+                r
+            };
+            let r0 = norm(&residual(&mut ie, &v0));
+            let r1 = residual(&mut ie, &s.v);
+            let rel = norm(&r1) / r0;
+            assert!(report.converged && report.iterations > 1, "{report:?}");
+            assert!(report.relative_residual <= 1e-10, "{report:?}");
+            assert!(
+                (rel - report.relative_residual).abs() <= 1e-12,
+                "true residual {rel} against the report's {}",
+                report.relative_residual
+            );
+            for k in 0..3 {
+                for i in 0..=n {
+                    let want = x0[k][i] + h * s.v[k][i];
+                    assert!((s.x[k][i] - want).abs() <= 1e-15 * want.abs().max(1.0));
+                    if inv_mass[i] == 0.0 {
+                        assert_eq!(s.v[k][i], 0.0, "a pinned particle stays");
+                    }
+                }
+            }
+            if !pinned {
+                let total_mass = 0.1 * (n + 1) as f64;
+                for k in 0..3 {
+                    let dp: f64 = (0..=n).map(|i| 0.1 * (s.v[k][i] - v0[k][i])).sum();
+                    let rsum: f64 = r1[k].iter().sum::<f64>().abs();
+                    let want = h * total_mass * g[k];
+                    assert!(
+                        (dp - want).abs() <= rsum + 1e-12,
+                        "axis {k}: momentum change {dp} against gravity's {want} (residual sum {rsum})"
+                    );
+                }
+            }
+        }
+    }
+
+    /// Where v0 already solves the system (a net at rest at its rest shape, nothing pushing,
+    /// no gravity), CG takes no iteration and nothing moves.
+    #[test]
+    fn a_system_solved_at_the_start_takes_no_iteration() {
+        let (net, _, inv_mass, mut forces) = bent_net();
+        let n = net.len();
+        forces.gravity.acceleration = [0.0; 3];
+        let rest = net.rest_positions();
+        let mut x = zeros3(n + 1);
+        for k in 0..3 {
+            x[k][..n].copy_from_slice(&rest[k]);
+        }
+        x[2][n] = 100.0; // the ball far away
+        let sys = system(&net, &forces, &inv_mass);
+        let mut s = State {
+            x: x.clone(),
+            v: zeros3(n + 1),
+        };
+        let report = ImplicitEuler::new(n + 1).step(&sys, &mut s, 1e-2);
+        assert_eq!(
+            report,
+            CgReport {
+                iterations: 0,
+                relative_residual: 0.0,
+                converged: true,
+                contacts: 0
+            }
+        );
+        assert_eq!(s.x, x);
     }
 }
