@@ -307,7 +307,9 @@ impl ImplicitEuler {
         // The force list's blocks (the contact springs: h² k_c u uᵀ while one pushes).
         self.points.clear(n + 1);
         sys.forces.add_blocks(x, n, h, &mut self.points);
-        let live = |b: &[f64; 5]| b[3] != 0.0 || b[4] != 0.0;
+        // A block with a direction has cu ≠ 0 (`PointBlocks::add`), so a live one is one with
+        // any entry set.
+        let live = |b: &[f64; 5]| *b != [0.0; 5];
         self.active.clear();
         self.active.extend(
             (0..n).filter(|&a| live(&self.points.to_ball[a]) || live(&self.points.to_ground[a])),
@@ -941,14 +943,16 @@ mod tests {
         q
     }
 
-    /// [`bent_net`] with an anchor holding three particles (one of them pinned) and the ball to
-    /// fixed points: blocks to the ground beside the contact blocks.
+    /// [`bent_net`] with an anchor holding five particles (one of them pinned, two with no
+    /// contact block) and the ball to fixed points: blocks to the ground beside the contact
+    /// blocks.
     fn anchored(mut forces: ForceList, n: usize) -> ForceList {
         forces
             .extra
             .push(crate::forces::Extra::Anchor(crate::forces::Anchor {
-                particles: vec![70, 0, 140, n],
-                targets: vec![[0.0; 3]; 4],
+                // 1 and 333 far from the ball (no contact block), 0 pinned.
+                particles: vec![70, 1, 0, 333, 140, n],
+                targets: vec![[0.0; 3]; 6],
                 stiffness: 40.0,
                 damping: 3.0,
             }));
@@ -1138,5 +1142,203 @@ mod tests {
             }
         );
         assert_eq!(s.x, x);
+    }
+
+    /// A step of [`bent_net`] (the velocities `scale` times a fixed pattern on the free
+    /// bodies) with CG capped at `cap` iterations: the report and the first residual's norm.
+    fn capped_step(scale: f64, cap: u32) -> (CgReport, f64) {
+        let (net, x, inv_mass, forces) = bent_net();
+        let n = net.len();
+        let mut sys = system(&net, &forces, &inv_mass);
+        sys.max_iterations = cap;
+        let mut s = State {
+            x,
+            v: zeros3(n + 1),
+        };
+        for k in 0..3 {
+            for i in 0..=n {
+                if inv_mass[i] > 0.0 {
+                    s.v[k][i] = scale * ((i * 5 + k) as f64).sin();
+                }
+            }
+        }
+        let v0 = s.v.clone();
+        let mut ie = ImplicitEuler::new(n + 1);
+        let report = ie.step(&sys, &mut s, 1e-2);
+        ie.apply(&sys, &v0);
+        let r0 = (0..3)
+            .flat_map(|k| (0..=n).map(move |i| (k, i)))
+            .map(|(k, i)| (ie.b[k][i] - ie.q[k][i]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        (report, r0)
+    }
+
+    /// CG stops at the first iteration whose residual is below the tolerance times the first
+    /// one (with that first residual far from 1, where a tolerance applied any other way would
+    /// stop elsewhere): one iteration fewer is not converged; and it keeps its cap.
+    #[test]
+    fn cg_stops_at_the_first_iteration_below_the_tolerance_or_at_its_cap() {
+        for scale in [30.0, 3e-3] {
+            let (full, r0) = capped_step(scale, 100);
+            assert!(!(0.1..=10.0).contains(&r0), "r0 = {r0}");
+            assert!(
+                full.converged && full.relative_residual <= 1e-10,
+                "{full:?}"
+            );
+            let k = full.iterations;
+            let (short, _) = capped_step(scale, k - 1);
+            assert_eq!(short.iterations, k - 1);
+            assert!(
+                !short.converged && short.relative_residual > 1e-10,
+                "{short:?}"
+            );
+        }
+        let (three, _) = capped_step(1.0, 3);
+        assert_eq!((three.iterations, three.converged), (3, false));
+    }
+
+    /// One integrator stepping a net, then smaller nets with the same families, then the first
+    /// again, gives each the bits a fresh integrator gives it (its buffers follow the net).
+    #[test]
+    fn one_integrator_steps_nets_of_other_sizes() {
+        let small = |nodes: [u32; 2]| {
+            Net::new(&NetConfig {
+                nodes,
+                layout: Layout::StructuralShearBend,
+                pinned: Pinned::Corners,
+                ..NetConfig::default()
+            })
+        };
+        let (big, x_big, inv_big, forces) = bent_net();
+        let nets = [small([30, 4]), small([12, 9])];
+        let mut shared = ImplicitEuler::new(1);
+        for net in [&big, &nets[0], &nets[1], &big] {
+            let n = net.len();
+            let (x, inv_mass) = if n == big.len() {
+                (x_big.clone(), inv_big.clone())
+            } else {
+                let rest = net.rest_positions();
+                let mut x = zeros3(n + 1);
+                for k in 0..3 {
+                    for i in 0..n {
+                        x[k][i] = rest[k][i] * 1.1 + 0.05 * ((i + k) as f64).sin();
+                    }
+                }
+                x[2][n] = 1.0;
+                let mut w: Vec<f64> = net
+                    .pinned
+                    .iter()
+                    .map(|&p| if p { 0.0 } else { 10.0 })
+                    .collect();
+                w.push(2.0);
+                (x, w)
+            };
+            let sys = system(net, &forces, &inv_mass);
+            let start = State {
+                x,
+                v: zeros3(n + 1),
+            };
+            let (mut a, mut b) = (start.clone(), start);
+            let ra = shared.step(&sys, &mut a, 1e-2);
+            let rb = ImplicitEuler::new(n + 1).step(&sys, &mut b, 1e-2);
+            assert_eq!(ra, rb);
+            assert!(ra.iterations > 0);
+            assert_eq!((a.x, a.v), (b.x, b.v), "{n} particles");
+        }
+    }
+
+    /// A system that is not positive definite (a negative damping, which the scene's checks
+    /// refuse) stops CG at its first non-positive curvature: before the cap, not converged,
+    /// the velocities finite (going on would divide by it).
+    #[test]
+    fn a_system_not_positive_definite_stops_cg_at_once() {
+        let (_, x, inv_mass, forces) = bent_net();
+        let net = Net::new(&NetConfig {
+            nodes: [67, 5],
+            spacing: [2.0, 1.5],
+            layout: Layout::StructuralShearBend,
+            pinned: Pinned::Corners,
+            damping: -1e3,
+            ..NetConfig::default()
+        });
+        let n = net.len();
+        let sys = system(&net, &forces, &inv_mass);
+        let mut s = State {
+            x,
+            v: zeros3(n + 1),
+        };
+        s.v[1][100] = 1.0;
+        let report = ImplicitEuler::new(n + 1).step(&sys, &mut s, 1e-2);
+        assert!(
+            report.iterations < sys.max_iterations && !report.converged,
+            "{report:?}"
+        );
+        assert!(s.v.iter().flatten().all(|v| v.is_finite()));
+    }
+
+    /// Vectors of `len` entries, every one set, none alike.
+    fn pattern(len: usize, seed: usize) -> Vec3s {
+        let mut v = zeros3(len);
+        for k in 0..3 {
+            for i in 0..len {
+                v[k][i] = (((i + 1) * (k + 2) + seed) as f64 * 0.618).sin();
+            }
+        }
+        v
+    }
+
+    /// The reductions and the fused CG update on vectors of one chunk, of three (serial) and
+    /// of four (parallel, past the threshold): the dot product is Σ u·w to rounding, and
+    /// `cg_update` is `v += α p`, `r −= α q`, `z = D⁻¹ r` entry by entry with r·r and r·z.
+    #[test]
+    fn the_reductions_and_the_cg_update_cover_every_chunk() {
+        for len in [
+            CHUNK - 5,
+            2 * CHUNK + 37,
+            crate::par::PARALLEL_THRESHOLD + CHUNK / 2,
+        ] {
+            let (u, w) = (pattern(len, 1), pattern(len, 7));
+            let want: f64 = (0..3)
+                .map(|k| (0..len).map(|i| u[k][i] * w[k][i]).sum::<f64>())
+                .sum();
+            let scale: f64 = (0..3)
+                .map(|k| (0..len).map(|i| (u[k][i] * w[k][i]).abs()).sum::<f64>())
+                .sum();
+            let mut partials = vec![0.0; len.div_ceil(CHUNK)];
+            let got = dot(&u, &w, &mut partials);
+            assert!(
+                (got - want).abs() <= 1e-13 * scale,
+                "{len}: {got} vs {want}"
+            );
+
+            let (p, q, d) = (pattern(len, 2), pattern(len, 3), pattern(len, 4));
+            let (mut v, mut r, mut z) = (pattern(len, 5), pattern(len, 6), zeros3(len));
+            let (v0, r_before) = (v.clone(), r.clone());
+            let alpha = 0.37;
+            let mut partials2 = Vec::new();
+            let (rr, rz) = cg_update(
+                [&mut v, &mut r, &mut z],
+                [&p, &q, &d],
+                alpha,
+                &mut partials2,
+            );
+            let (mut want_rr, mut want_rz) = (0.0, 0.0);
+            for k in 0..3 {
+                for i in 0..len {
+                    assert_eq!(v[k][i], v0[k][i] + alpha * p[k][i], "v at {i}");
+                    let ri = r_before[k][i] + -alpha * q[k][i];
+                    assert_eq!(r[k][i], ri, "r at {i}");
+                    assert_eq!(z[k][i], d[k][i] * ri, "z at {i}");
+                    want_rr += ri * ri;
+                    want_rz += ri * z[k][i];
+                }
+            }
+            assert!((rr - want_rr).abs() <= 1e-13 * want_rr, "{len}: r·r");
+            let rz_scale: f64 = (0..3)
+                .map(|k| (0..len).map(|i| (r[k][i] * z[k][i]).abs()).sum::<f64>())
+                .sum();
+            assert!((rz - want_rz).abs() <= 1e-13 * rz_scale, "{len}: r·z");
+        }
     }
 }
