@@ -1288,9 +1288,10 @@ mod tests {
         v
     }
 
-    /// The reductions and the fused CG update on vectors of one chunk, of three (serial) and
-    /// of four (parallel, past the threshold): the dot product is Σ u·w to rounding, and
-    /// `cg_update` is `v += α p`, `r −= α q`, `z = D⁻¹ r` entry by entry with r·r and r·z.
+    /// The reductions, the fused CG update and the element-wise passes on vectors of one
+    /// chunk, of three (serial) and of four (parallel, past the threshold): the dot product is
+    /// Σ u·w to rounding, `cg_update` is `v += α p`, `r −= α q`, `z = D⁻¹ r` entry by entry with
+    /// r·r and r·z, and `u − w`, `D⁻¹ u`, `z + β p` are themselves at every entry.
     #[test]
     fn the_reductions_and_the_cg_update_cover_every_chunk() {
         for len in [
@@ -1339,6 +1340,19 @@ mod tests {
                 .map(|k| (0..len).map(|i| (r[k][i] * z[k][i]).abs()).sum::<f64>())
                 .sum();
             assert!((rz - want_rz).abs() <= 1e-13 * rz_scale, "{len}: r·z");
+
+            // The element-wise passes, entry by entry.
+            let (mut diff, mut pre, mut next) = (zeros3(len), zeros3(len), p.clone());
+            sub_into(&mut diff, &u, &w);
+            precondition(&mut pre, &d, &u);
+            xpby3(&mut next, &q, 0.6);
+            for k in 0..3 {
+                for i in 0..len {
+                    assert_eq!(diff[k][i], u[k][i] - w[k][i], "{len}: u − w at {i}");
+                    assert_eq!(pre[k][i], d[k][i] * u[k][i], "{len}: D⁻¹ u at {i}");
+                    assert_eq!(next[k][i], q[k][i] + 0.6 * p[k][i], "{len}: q + β p at {i}");
+                }
+            }
         }
     }
 }
