@@ -40,12 +40,7 @@ fn bent_net() -> (Net, Vec3s, Vec<f64>, ForceList) {
         }
     }
     x[2][n] = 1.0;
-    let mut inv_mass: Vec<f64> = net
-        .pinned
-        .iter()
-        .map(|&p| if p { 0.0 } else { 10.0 })
-        .collect();
-    inv_mass.push(2.0);
+    let inv_mass = inverse_masses(&net);
     let forces = ForceList {
         gravity: Gravity {
             acceleration: [0.0, -9.81, 0.0],
@@ -58,6 +53,17 @@ fn bent_net() -> (Net, Vec3s, Vec<f64>, ForceList) {
         extra: Vec::new(),
     };
     (net, x, inv_mass, forces)
+}
+
+/// Inverse masses of `net`'s particles (0 where pinned, 10 elsewhere), then the ball's, 2.
+fn inverse_masses(net: &Net) -> Vec<f64> {
+    let mut w: Vec<f64> = net
+        .pinned
+        .iter()
+        .map(|&p| if p { 0.0 } else { 10.0 })
+        .collect();
+    w.push(2.0);
+    w
 }
 
 /// The implicit system of [`bent_net`]'s pieces, CG to 1e-10.
@@ -491,13 +497,7 @@ fn one_integrator_steps_nets_of_other_sizes() {
                 }
             }
             x[2][n] = 1.0;
-            let mut w: Vec<f64> = net
-                .pinned
-                .iter()
-                .map(|&p| if p { 0.0 } else { 10.0 })
-                .collect();
-            w.push(2.0);
-            (x, w)
+            (x, inverse_masses(net))
         };
         let sys = system(net, &forces, &inv_mass);
         let start = State {
