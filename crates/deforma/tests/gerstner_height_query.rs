@@ -3,7 +3,9 @@
 //! query's (x, z), and the height it gives is that rest point's (not the height evaluated at
 //! (x, z) itself, which is another point of the surface).
 
-use deforma::waves::{find_rest_point, steepness_sum, sum_displacement, surface_height, Wave};
+use deforma::waves::{
+    find_rest_point, sample_surface, steepness_sum, sum_displacement, surface_height, Wave,
+};
 
 struct Points(u64);
 impl Points {
@@ -40,6 +42,14 @@ fn lands(waves: &[Wave], seed: u64) -> u32 {
         assert!(found.tolerance < 1e-7);
         let h = surface_height(waves, x, z, t);
         assert_eq!(h.to_bits(), d[1].to_bits());
+        // The sampled surface point is that one: over (x, z), at that height.
+        let s = sample_surface(waves, x, z, t);
+        assert_eq!(s.rest, found);
+        let p = s.point;
+        assert!(
+            (p[0] - x).hypot(p[2] - z) <= found.tolerance && p[1] == h,
+            "{p:?}"
+        );
         most = most.max(found.iterations);
     }
     most
@@ -51,8 +61,9 @@ fn one_gerstner_wave_of_every_steepness_up_to_1() {
     for q in [0.0, 0.25, 0.5, 0.75, 0.9, 1.0] {
         let waves = [Wave::gerstner(50.0, 500.0, 250.0, [1.0, 0.4], q)];
         let most = lands(&waves, 7);
-        // Newton converges quadratically on a contraction: a handful of iterations.
-        assert!(most <= 12, "Q = {q}: {most} iterations");
+        // Newton converges quadratically on a contraction: a handful of iterations (at most
+        // 5 measured; the plain fixed-point step, at rate K, would take dozens).
+        assert!(most <= 6, "Q = {q}: {most} iterations");
     }
 }
 
@@ -77,12 +88,15 @@ fn several_superposed_waves_at_steepness_1() {
     ];
     let k = steepness_sum(&waves);
     assert!(k < 1.0 && k > 0.85, "K = {k}");
-    lands(&waves, 9);
+    // Newton's quadratic convergence on a contraction: a handful of iterations (4 measured).
+    let most = lands(&waves, 9);
+    assert!((1..=6).contains(&most), "{most} iterations");
     // and a radial and a directional wave on top change nothing horizontally.
     let mut more = waves.to_vec();
     more.push(Wave::radial(30.0, 300.0, 100.0, [100.0, 50.0]));
     more.push(Wave::directional(25.0, 700.0, 100.0, [0.0, 1.0]));
-    lands(&more, 10);
+    let most = lands(&more, 10);
+    assert!((1..=6).contains(&most), "{most} iterations");
 }
 
 #[test]
@@ -126,4 +140,75 @@ fn the_rest_point_is_the_unique_fixed_point_when_k_below_1() {
     }
     let found = find_rest_point(&waves, x, z, t);
     assert!((found.rest[0] - p[0]).abs() < 1e-8 && (found.rest[1] - p[1]).abs() < 1e-8);
+}
+
+/// The rest points p (along x, z = 0) that land on x for a wave travelling along x, and their
+/// heights, by brute force: the sign changes of p + h(p) − x on a fine grid, each bisected.
+fn sheets(waves: &[Wave], x: f64, reach: f64) -> Vec<(f64, f64)> {
+    let f = |p: f64| p + sum_displacement(waves, p, 0.0, 0.0)[0] - x;
+    let n = 20_000;
+    let (lo, hi) = (x - reach - 1.0, x + reach + 1.0);
+    let at = |i: usize| lo + (hi - lo) * i as f64 / n as f64;
+    let mut out = Vec::new();
+    for i in 0..n {
+        let (mut a, mut b) = (at(i), at(i + 1));
+        if f(a).signum() == f(b).signum() {
+            continue;
+        }
+        for _ in 0..80 {
+            let m = 0.5 * (a + b);
+            if f(m).signum() == f(a).signum() {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        out.push((a, sum_displacement(waves, a, 0.0, 0.0)[1]));
+    }
+    out
+}
+
+/// A folded surface (one wave with Q A W = 1.5 > 1): where three sheets lie over one x, the
+/// query lands on one of them, and where Newton's method from x itself fails and the search
+/// restarts from its grid of starts, on the highest (the surface seen from above), its
+/// iterations counting every start's. Newton's own iterations elsewhere stay few.
+#[test]
+fn a_folded_surface_gives_its_highest_sheet() {
+    let l = 2.0 * std::f64::consts::PI * 100.0;
+    let waves = [Wave::gerstner(150.0, l, 50.0, [1.0, 0.0], 1.0)];
+    assert!((steepness_sum(&waves) - 1.5).abs() < 1e-12);
+    let (mut folds, mut searched) = (0, 0);
+    for i in 0..400 {
+        let x = -0.5 * l + l * i as f64 / 400.0;
+        let roots = sheets(&waves, x, 150.0);
+        assert!(
+            !roots.is_empty() && roots.len() % 2 == 1,
+            "x = {x}: {roots:?}"
+        );
+        let found = find_rest_point(&waves, x, 0.0, 0.0);
+        assert!(found.converged, "x = {x}: residual {}", found.residual);
+        let h = sum_displacement(&waves, found.rest[0], found.rest[1], 0.0)[1];
+        let on_a_sheet = roots.iter().any(|&(_, hr)| (hr - h).abs() < 1e-6);
+        assert!(on_a_sheet, "x = {x}: height {h} is on none of {roots:?}");
+        if roots.len() > 1 {
+            folds += 1;
+        }
+        if found.iterations > deforma::waves::MAX_ITERATIONS {
+            // The first try's iterations and each of the 81 starts', each at most the cap.
+            assert!(
+                found.iterations <= 82 * deforma::waves::MAX_ITERATIONS,
+                "x = {x}"
+            );
+            searched += 1;
+            let top = roots.iter().map(|r| r.1).fold(f64::NEG_INFINITY, f64::max);
+            assert!(
+                (h - top).abs() < 1e-6,
+                "x = {x}: height {h}, the top sheet's {top}"
+            );
+        }
+    }
+    assert!(
+        folds > 20 && searched > 5,
+        "{folds} folds, {searched} searched"
+    );
 }

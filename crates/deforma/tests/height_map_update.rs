@@ -2,7 +2,11 @@
 //! (the formula, evaluated point by point), with the analytic unit normal of the displaced
 //! surface; serial (small maps) and parallel (large maps) updates agree with the formula alike.
 
-use deforma::waves::{partials, sum_displacement, HeightMap, Wave, PARALLEL_THRESHOLD};
+use deforma::waves::{
+    partials, sum_displacement, HeightMap, SpectralSea, Spectrum, SpectrumKind, Wave,
+    PARALLEL_THRESHOLD,
+};
+use std::sync::Arc;
 
 fn sea() -> Vec<Wave> {
     vec![
@@ -131,6 +135,71 @@ fn triangles_cover_the_grid_counter_clockwise_from_above() {
         let up = e1[1] * e2[0] - e1[0] * e2[1];
         assert!(up > 0.0, "triangle {t:?} faces down");
     }
+    // They tile the grid: cell (i, k)'s two triangles come in row order, each half a cell
+    // (dx dz / 2 = 0.5), and every point is in as many as its place says: a corner 1 or 2, an
+    // edge 3, an inner point 6.
+    let (nx, nz) = (5, 4);
+    let mut count = vec![0; nx * nz];
+    for (c, pair) in tris.chunks(2).enumerate() {
+        let (i, k) = (c % (nx - 1), c / (nx - 1));
+        assert_eq!(pair[0][0], k * nx + i, "cell ({i}, {k})");
+        for t in pair {
+            let p: Vec<[f64; 3]> = t.iter().map(|&i| map.position(i)).collect();
+            let area = 0.5
+                * ((p[1][0] - p[0][0]) * (p[2][2] - p[0][2])
+                    - (p[1][2] - p[0][2]) * (p[2][0] - p[0][0]))
+                    .abs();
+            assert!((area - 0.5).abs() < 1e-12, "{t:?}: area {area}");
+            t.iter().for_each(|&q| count[q] += 1);
+        }
+    }
+    for k in 0..nz {
+        for i in 0..nx {
+            let edge = |j: usize, n: usize| j == 0 || j == n - 1;
+            let want = match (edge(i, nx), edge(k, nz)) {
+                (true, true) if (i == 0) == (k == 0) => 1,
+                (true, true) => 2,
+                (true, false) | (false, true) => 3,
+                (false, false) => 6,
+            };
+            assert_eq!(count[k * nx + i], want, "point ({i}, {k})");
+        }
+    }
+}
+
+/// A map's size: nx × nz points (never none), and a wave map is no spectrum sea's.
+#[test]
+fn a_map_counts_its_points() {
+    for (nx, nz) in [(2, 2), (5, 4), (33, 17)] {
+        let map = HeightMap::new(nx, nz, [100.0, 50.0]);
+        assert_eq!(map.len(), nx * nz);
+        assert_eq!(map.pos[1].len(), map.len());
+        assert!(!map.is_empty());
+        assert!(map.spectral_sea().is_none());
+    }
+    // A spectrum sea's map: its FFT grid closed into a tile, one more point a side.
+    let spectrum = Spectrum::new(
+        SpectrumKind::Jonswap,
+        981.0,
+        1000.0,
+        [1.0, 0.0],
+        1e7,
+        None,
+        10.0,
+    );
+    let sea = Arc::new(SpectralSea::new(
+        spectrum,
+        [16, 8],
+        [4000.0, 2000.0],
+        0.0,
+        1,
+    ));
+    let map = HeightMap::spectral(Arc::clone(&sea));
+    assert_eq!((map.nx, map.nz, map.len()), (17, 9, 17 * 9));
+    assert!(Arc::ptr_eq(
+        map.spectral_sea().expect("a spectrum sea's map"),
+        &sea
+    ));
 }
 
 #[test]
@@ -158,5 +227,47 @@ fn the_same_bits_with_one_thread_or_several() {
             .iter()
             .zip(&b.normal[axis])
             .all(|(x, y)| x.to_bits() == y.to_bits()));
+    }
+}
+
+/// A grid point exactly at a radial wave's epicentre, where the slope's direction r̂ is not
+/// defined: the wave's height there (A sin φt) and no slope from it (the surface is level at
+/// the centre of the rings): alone, the normal points straight up; with a directional wave
+/// beside it, the normal is that wave's alone. Every point's normal is a unit vector.
+#[test]
+fn the_epicentre_is_level() {
+    // 5 × 5 points over 100 × 100: x, z in {−50, −25, 0, 25, 50}, the centre point at (0, 0).
+    let mut map = HeightMap::new(5, 5, [100.0, 100.0]);
+    let ring = Wave::radial(3.0, 40.0, 10.0, [0.0, 0.0]);
+    let t = 0.7;
+    map.update(&[ring], t);
+    let c = 2 * 5 + 2;
+    assert_eq!(map.rest_point(2, 2), [0.0, 0.0]);
+    let want = sum_displacement(&[ring], 0.0, 0.0, t);
+    assert!(
+        (map.pos[1][c] - want[1]).abs() < 1e-12,
+        "{} vs {}",
+        map.pos[1][c],
+        want[1]
+    );
+    let normal = |map: &HeightMap| [map.normal[0][c], map.normal[1][c], map.normal[2][c]];
+    assert_eq!(normal(&map), [0.0, 1.0, 0.0]);
+    let slope = Wave::directional(2.0, 70.0, 10.0, [1.0, 0.5]);
+    map.update(&[ring, slope], t);
+    let mut alone = HeightMap::new(5, 5, [100.0, 100.0]);
+    alone.update(&[slope], t);
+    let (n, m) = (normal(&map), normal(&alone));
+    assert!(
+        m[0].abs() > 0.01,
+        "the directional wave should tilt the normal: {m:?}"
+    );
+    assert!(
+        (0..3).all(|a| (n[a] - m[a]).abs() < 1e-12),
+        "{n:?} vs {m:?}"
+    );
+    for p in 0..map.len() {
+        let n = [map.normal[0][p], map.normal[1][p], map.normal[2][p]];
+        let l = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        assert!((l - 1.0).abs() < 1e-12 && n[1] > 0.0, "point {p}: {n:?}");
     }
 }

@@ -232,7 +232,7 @@ impl HeightMap {
                 },
             );
         }
-        if !self.plan.built || self.plan.waves.as_slice() != waves {
+        if !self.plan_is_for(waves) {
             self.build_plan(waves);
         }
         let (nx, nz) = (self.nx, self.nz);
@@ -266,7 +266,7 @@ impl HeightMap {
         };
         let join = |a: (f64, f64), b: (f64, f64)| (a.0.min(b.0), a.1.max(b.1));
         let empty = (f64::INFINITY, f64::NEG_INFINITY);
-        if nx * nz >= PARALLEL_THRESHOLD {
+        if parallel_rows(nx, nz) {
             px.par_chunks_mut(nx)
                 .zip(py.par_chunks_mut(nx))
                 .zip(pz.par_chunks_mut(nx))
@@ -396,18 +396,34 @@ fn fill_row(
             let ny_ = c * a - b * b;
             out.jj[i] = ny_;
             let nz_ = -b * gx[j] - gz[j] * a;
-            let l = (nx_ * nx_ + ny_ * ny_ + nz_ * nz_).sqrt();
-            if l > 0.0 {
-                out.qx[i] = nx_ / l;
-                out.qy[i] = ny_ / l;
-                out.qz[i] = nz_ / l;
-            } else {
-                out.qx[i] = 0.0;
-                out.qy[i] = 1.0;
-                out.qz[i] = 0.0;
-            }
+            [out.qx[i], out.qy[i], out.qz[i]] = unit_or_up([nx_, ny_, nz_]);
         }
         i0 += n;
     }
     (lo, hi)
+}
+
+/// `n` over its length; straight up where that is 0 or NaN (a slope that is not defined).
+#[inline(always)]
+fn unit_or_up(n: [f64; 3]) -> [f64; 3] {
+    let l = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+    if l > 0.0 {
+        [n[0] / l, n[1] / l, n[2] / l]
+    } else {
+        [0.0, 1.0, 0.0]
+    }
+}
+
+/// Whether an update of a map of nx × nz points runs its rows in parallel: at least
+/// [`PARALLEL_THRESHOLD`] points. Each point is computed on its own from the same tables and
+/// the height range is a min and a max, so this decides the speed alone, never a bit.
+fn parallel_rows(nx: usize, nz: usize) -> bool {
+    nx * nz >= PARALLEL_THRESHOLD
+}
+
+impl HeightMap {
+    /// Whether the tables were built, and for these waves (else the update rebuilds them).
+    fn plan_is_for(&self, waves: &[Wave]) -> bool {
+        self.plan.built && self.plan.waves.as_slice() == waves
+    }
 }

@@ -667,3 +667,7 @@ pub const SEA_KEYS: &[(&str, &str)] = &[
     ("sea.choppiness", "spectrum: factor of the choppy horizontal displacement, >= 0 (0 = heights only)"),
     ("sea.waves", "list of waves: kind, amplitude, wavelength, speed, direction | epicentre, steepness"),
 ];
+
+#[cfg(test)]
+#[path = "config_tests.rs"]
+mod config_tests;

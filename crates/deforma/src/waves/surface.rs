@@ -323,3 +323,112 @@ pub fn surface_height<S: Surface + ?Sized>(waves: &S, x: f64, z: f64, t: f64) ->
     let rest = find_rest_point(waves, x, z, t);
     waves.displacement(rest.rest[0], rest.rest[1], t)[1]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::waves::{Spectrum, SpectrumKind};
+
+    fn waves() -> [Wave; 3] {
+        [
+            Wave::directional(30.0, 700.0, 200.0, [1.0, 2.0]),
+            Wave::radial(20.0, 300.0, -150.0, [400.0, -250.0]),
+            Wave::gerstner(50.0, 900.0, 350.0, [-1.0, 0.5], 0.8),
+        ]
+    }
+
+    /// A list of waves as a slice, an array, a `Vec` or a `Sea` without a spectrum is one
+    /// surface: the sums of the waves' displacement, velocity and tangents, Σ A, Σ Q A, and
+    /// horizontal motion only from a Gerstner wave with Q ≠ 0 and A ≠ 0.
+    #[test]
+    fn every_form_of_a_wave_list_is_the_same_surface() {
+        let list = waves();
+        let v = list.to_vec();
+        let sea = Sea {
+            waves: &list,
+            spectrum: None,
+        };
+        fn check<S: Surface + ?Sized>(s: &S, list: &[Wave]) {
+            let (x, z, t) = (123.0, -45.0, 2.5);
+            assert_eq!(s.displacement(x, z, t), sum_displacement(list, x, z, t));
+            assert_eq!(s.velocity(x, z, t), sum_velocity(list, x, z, t));
+            assert_eq!(s.partials(x, z, t), partials(list, x, z, t));
+            assert_eq!(s.amplitude_sum(), 100.0);
+            assert_eq!(s.reach(), 0.8 * 50.0);
+            assert!(s.has_horizontal());
+        }
+        check(&list[..], &list);
+        check(&list, &list);
+        check(&v, &list);
+        check(&sea, &list);
+        // The three kinds give three different answers (so each is summed, none dropped).
+        let d = sum_displacement(&list, 123.0, -45.0, 2.5);
+        assert!(list.iter().all(|w| {
+            let one = sum_displacement(std::slice::from_ref(w), 123.0, -45.0, 2.5);
+            one != d && one != [0.0; 3]
+        }));
+        let flat = [
+            Wave::directional(30.0, 700.0, 200.0, [1.0, 2.0]),
+            Wave::gerstner(0.0, 900.0, 350.0, [-1.0, 0.5], 0.8),
+            Wave::gerstner(50.0, 900.0, 350.0, [-1.0, 0.5], 0.0),
+        ];
+        let fv = flat.to_vec();
+        let fsea = Sea {
+            waves: &flat,
+            spectrum: None,
+        };
+        fn still<S: Surface + ?Sized>(s: &S) {
+            assert!(!s.has_horizontal());
+            assert_eq!(s.reach(), 0.0);
+        }
+        still(&flat[..]);
+        still(&flat);
+        still(&fv);
+        still(&fsea);
+    }
+
+    /// A sea with a spectrum adds the spectrum's displacement, velocity, tangents, amplitude
+    /// and reach to its waves'; it moves horizontally when either does.
+    #[test]
+    fn a_sea_adds_its_spectrum() {
+        let spectrum = Spectrum::new(
+            SpectrumKind::Jonswap,
+            981.0,
+            1000.0,
+            [1.0, 0.0],
+            1e7,
+            None,
+            10.0,
+        );
+        let s = SpectralSea::new(spectrum, [16, 16], [4000.0, 4000.0], 0.7, 3);
+        let list = waves();
+        let (x, z, t) = (10.0, 20.0, 1.5);
+        let sea = Sea {
+            waves: &list,
+            spectrum: Some(&s),
+        };
+        let (w, e) = (sum_displacement(&list, x, z, t), s.displacement(x, z, t));
+        assert_eq!(
+            sea.displacement(x, z, t),
+            std::array::from_fn(|a| w[a] + e[a])
+        );
+        let (w, e) = (sum_velocity(&list, x, z, t), s.velocity(x, z, t));
+        assert_eq!(sea.velocity(x, z, t), std::array::from_fn(|a| w[a] + e[a]));
+        let (mut dx, mut dz) = partials(&list, x, z, t);
+        s.add_partials(x, z, t, &mut dx, &mut dz);
+        assert_eq!(sea.partials(x, z, t), (dx, dz));
+        assert_eq!(sea.amplitude_sum(), 100.0 + s.amplitude_sum());
+        assert_eq!(sea.reach(), 40.0 + s.reach());
+        assert!(s.reach() > 0.0 && s.amplitude_sum() > 0.0);
+        // No waves that move sideways: the spectrum's choppiness alone moves it, and a
+        // spectrum without choppiness does not.
+        let still = [Wave::directional(30.0, 700.0, 200.0, [1.0, 2.0])];
+        let with = |s| Sea {
+            waves: &still,
+            spectrum: Some(s),
+        };
+        assert!(with(&s).has_horizontal());
+        let calm = SpectralSea::new(spectrum, [16, 16], [4000.0, 4000.0], 0.0, 3);
+        assert!(!with(&calm).has_horizontal());
+    }
+}
