@@ -42,12 +42,13 @@ done
 if [ ${#files[@]} -eq 0 ]; then
   files=(crates/deforma/src/net/spring.rs crates/deforma/src/forces.rs crates/deforma/src/term.rs
          crates/deforma/src/contact.rs crates/deforma/src/net/mod.rs crates/deforma/src/net/kernel.rs
-         crates/deforma/src/net/fused.rs crates/deforma/src/net/flat.rs crates/deforma/src/net/update.rs
+         crates/deforma/src/net/fused.rs crates/deforma/src/net/lanes.rs crates/deforma/src/net/flat.rs crates/deforma/src/net/update.rs
          crates/deforma/src/net/avx512.rs crates/deforma/src/net/real.rs
          crates/deforma/src/integrate.rs crates/deforma/src/implicit.rs crates/deforma/src/goal/mod.rs
          crates/deforma/src/goal/monitor.rs crates/deforma/src/waves/wave.rs crates/deforma/src/waves/ball.rs
          crates/deforma/src/waves/spectrum.rs crates/deforma/src/waves/fft.rs crates/deforma/src/waves/trig.rs
-         crates/deforma/src/waves/stream.rs)
+         crates/deforma/src/waves/stream.rs crates/deforma/src/waves/mod.rs
+         crates/deforma/src/waves/heightmap.rs crates/deforma/src/waves/surface.rs)
 fi
 args+=(--timeout "$timeout")
 for f in "${files[@]}"; do args+=(--file "$f"); done

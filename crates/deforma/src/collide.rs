@@ -382,6 +382,11 @@ impl ForceTerm for SelfCollision {
         0
     }
 
+    /// Only before the first sweep has prepared its forces.
+    fn idle_on(&self, _: [&[f64]; 3], _: [f64; 3]) -> bool {
+        self.prepared.is_empty()
+    }
+
     /// None: a pair's block joins two particles of the net, which [`PointBlocks`] (blocks to
     /// the ball and to fixed points) cannot hold, and a block to a fixed point would hold the
     /// pair in place instead of apart. Implicit Euler takes the penalty explicitly; the

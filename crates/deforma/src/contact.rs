@@ -280,6 +280,12 @@ impl ForceTerm for Contact {
         contacts
     }
 
+    /// When no particle is within the activation distance (the rows' own first pass, over
+    /// the whole net at once).
+    fn idle_on(&self, x: [&[f64]; 3], ball: [f64; 3]) -> bool {
+        !any_within(x, ball, self.activation_distance * self.activation_distance)
+    }
+
     /// `h² k_c u uᵀ` while a push-only contact spring acts (the definite part of its
     /// stiffness: see [`crate::implicit`]), joining the particle and the ball.
     fn add_blocks(&self, x: &Vec3s, n: usize, h: f64, blocks: &mut PointBlocks) {

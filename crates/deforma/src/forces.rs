@@ -46,6 +46,10 @@ impl ForceTerm for Gravity {
     fn add_row(&self, _: &Row<'_>, _: [&mut [f64]; 3], _: &mut [f64; 3]) -> usize {
         0
     }
+    /// Always: gravity is the update's acceleration, not a row force.
+    fn idle_on(&self, _: [&[f64]; 3], _: [f64; 3]) -> bool {
+        true
+    }
     fn add_blocks(&self, _: &Vec3s, _: usize, _: f64, _: &mut PointBlocks) {}
     fn energy(&self, _: &Vec3s, _: usize) -> f64 {
         0.0
@@ -126,6 +130,11 @@ impl ForceTerm for Anchor {
             az[i] += fp[2];
         }
         0
+    }
+
+    /// Only when it anchors nothing.
+    fn idle_on(&self, _: [&[f64]; 3], _: [f64; 3]) -> bool {
+        self.particles.is_empty()
     }
 
     fn add_blocks(&self, _: &Vec3s, _: usize, h: f64, blocks: &mut PointBlocks) {
@@ -264,6 +273,11 @@ impl ForceTerm for Grab {
             }
         }
         0
+    }
+
+    /// Only when it holds nothing.
+    fn idle_on(&self, _: [&[f64]; 3], _: [f64; 3]) -> bool {
+        self.particles.is_empty()
     }
 
     /// `wᵢ² (h c + h² k)` on each grabbed particle's diagonal: the exact block for one
@@ -448,6 +462,16 @@ impl ForceTerm for ForceList {
         }
         debug_assert_eq!(none, 0);
         c
+    }
+
+    /// When every term is.
+    fn idle_on(&self, x: [&[f64]; 3], ball: [f64; 3]) -> bool {
+        self.gravity.idle_on(x, ball)
+            && self.contact.idle_on(x, ball)
+            && self
+                .extra
+                .iter()
+                .all(|t| with_extra!(t, e => e.idle_on(x, ball)))
     }
 
     fn add_blocks(&self, x: &Vec3s, n: usize, h: f64, blocks: &mut PointBlocks) {
@@ -663,6 +687,94 @@ mod tests {
             1
         );
         assert!((a2[1] + 500.0 * 21.0).abs() < 1e-9 && (ball[2] - 500.0 * 21.0).abs() < 1e-9);
+    }
+
+    /// `idle_on` says a term adds nothing to the net's rows only where that is so: gravity
+    /// always (it is the update's acceleration); the contact springs while no particle is
+    /// strictly within the activation distance (51 by default) of the ball; an anchor or a
+    /// grab holding nothing; the wind never; the list when all its terms are. Where it says
+    /// idle, every row's call adds nothing indeed.
+    #[test]
+    fn a_term_is_idle_only_where_its_rows_get_nothing() {
+        let (mut x, v) = state();
+        let rows = |list: &ForceList, x: &Vec3s, ball: [f64; 3]| {
+            let mut acc = [[0.0; 3]; 3];
+            let mut on_ball = [0.0; 3];
+            let mut contacts = 0;
+            // The net's particles 0..5 in rows of three and two (the ball is particle 5).
+            for (p0, len) in [(0, 3), (3, 2)] {
+                let row = Row {
+                    p0,
+                    x: std::array::from_fn(|c| &x[c][p0..p0 + len]),
+                    v: std::array::from_fn(|c| &v[c][p0..p0 + len]),
+                    ball,
+                };
+                let [a0, a1, a2] = &mut acc;
+                contacts += list.add_row(
+                    &row,
+                    [&mut a0[..len], &mut a1[..len], &mut a2[..len]],
+                    &mut on_ball,
+                );
+            }
+            contacts == 0 && acc == [[0.0; 3]; 3] && on_ball == [0.0; 3]
+        };
+        let mut list = ForceList {
+            gravity: Gravity {
+                acceleration: [0.0, -9.81, 0.0],
+            },
+            contact: Contact::new(&ContactConfig::default()),
+            extra: vec![],
+        };
+        let net = |x: &Vec3s| -> [Vec<f64>; 3] { std::array::from_fn(|c| x[c][..5].to_vec()) };
+        // Particle 4 moved to (500, 500, 0), far from the others; the ball 51 from it along z
+        // (not strictly within), then 50.9.
+        (x[0][4], x[1][4], x[2][4]) = (500.0, 500.0, 0.0);
+        for (dz, idle) in [(51.0, true), (50.9, false), (1e9, true)] {
+            let ball = [500.0, 500.0, dz];
+            (x[0][5], x[1][5], x[2][5]) = (ball[0], ball[1], ball[2]);
+            let xs = net(&x);
+            let xs = [&xs[0][..], &xs[1][..], &xs[2][..]];
+            assert!(list.gravity.idle_on(xs, ball));
+            assert_eq!(list.contact.idle_on(xs, ball), idle, "ball {dz} away");
+            assert_eq!(list.idle_on(xs, ball), idle, "ball {dz} away");
+            assert_eq!(rows(&list, &x, ball), idle, "ball {dz} away");
+        }
+        let far = [1e9; 3];
+        let xs = net(&x);
+        let xs = [&xs[0][..], &xs[1][..], &xs[2][..]];
+        for (term, idle) in [
+            (Extra::Anchor(anchor()), false),
+            (
+                Extra::Anchor(Anchor {
+                    particles: vec![],
+                    targets: vec![],
+                    ..anchor()
+                }),
+                true,
+            ),
+            (Extra::Grab(Grab::new(vec![(4, 1.0)], [0.0; 3], 1.0)), false),
+            (Extra::Grab(Grab::new(vec![], [0.0; 3], 1.0)), true),
+            (
+                Extra::Wind(crate::wind::Wind::new(
+                    &crate::wind::WindConfig::default(),
+                    3,
+                    2,
+                    [1.0, 1.0],
+                )),
+                false,
+            ),
+        ] {
+            list.extra = vec![term];
+            assert_eq!(list.idle_on(xs, far), idle, "{:?}", list.extra);
+            if idle {
+                assert!(rows(&list, &x, far), "{:?}", list.extra);
+            }
+        }
+        // Self-collision: idle until its first `prepare` (which gives every particle an entry).
+        let mut c = crate::collide::SelfCollision::new(2.0, 50.0, 3, 5);
+        assert!(c.idle_on(xs, far));
+        c.prepare(&x, &v);
+        assert!(!c.idle_on(xs, far));
     }
 
     #[test]

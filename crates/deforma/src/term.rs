@@ -72,6 +72,11 @@ pub trait ForceTerm {
     /// the ball to `ball_force`. Returns the contact springs it made.
     fn add_row(&self, row: &Row<'_>, acc: [&mut [f64]; 3], ball_force: &mut [f64; 3]) -> usize;
 
+    /// Whether [`ForceTerm::add_row`] on every row of the net at positions `x` (all of it,
+    /// particles `0..x[0].len()`), the ball at `ball`, adds nothing to any particle or to the
+    /// ball, so the sweep may leave the rows' calls out: a cheap test, `false` when unsure.
+    fn idle_on(&self, x: [&[f64]; 3], ball: [f64; 3]) -> bool;
+
     /// The term's linearised stiffness and damping at positions `x`, for a step of `h`, added
     /// to `blocks` (`h D + h² K`, see [`PointBlocks`]).
     fn add_blocks(&self, x: &Vec3s, n: usize, h: f64, blocks: &mut PointBlocks);

@@ -308,6 +308,11 @@ impl ForceTerm for Wind {
         0
     }
 
+    /// Never: the wind's forces reach every face.
+    fn idle_on(&self, _: [&[f64]; 3], _: [f64; 3]) -> bool {
+        false
+    }
+
     /// The damping part of the drag along the normal, linearised at a net at rest (implicit
     /// Euler's right-hand side evaluates the forces at v = 0, see [`ForceTerm::add_forces`]):
     /// with `w` the air's velocity, `∂F/∂v_f` along `n̂` is `−½ ρ C_D A |w| (1 + c²)`. A corner

@@ -10,7 +10,7 @@
 //! their mask selects, and intrinsics in a module built only for AVX-512F targets.)
 #![allow(unsafe_code)]
 
-use super::kernel::{Both, SpringRow, Tgt};
+use super::kernel::{Both, Put, SpringRow, Tgt};
 use std::arch::x86_64::*;
 
 /// Lanes t..t + 8 of `s`.
@@ -108,17 +108,44 @@ impl Wide for Tgt<'_> {
     }
 }
 
+impl Wide for Put<'_> {
+    #[inline(always)]
+    fn put8(&mut self, t: usize, f: [__m512d; 3]) {
+        for (a, f) in f.into_iter().enumerate() {
+            st(self.0[a], t, f);
+        }
+    }
+
+    #[inline(always)]
+    fn put_masked(&mut self, t: usize, f: [__m512d; 3], m: __mmask8) {
+        for (a, f) in f.into_iter().enumerate() {
+            stm(self.0[a], t, m, f);
+        }
+    }
+}
+
 /// [`super::spring_row`] for whole springs and relative damping, eight at a time; the row's
 /// last `len % 8` springs in one masked pass of the same arithmetic.
 #[inline(always)]
 pub(crate) fn springs<S: Wide>(a: &SpringRow, mut sink: S) -> bool {
     // SAFETY: this module is built only for AVX-512F targets, which `lanes` requires.
-    unsafe { lanes(a, &mut sink, a.mask.len()) }
+    unsafe { lanes::<S, false>(a, &mut sink, a.mask.len()) }
 }
 
-/// Springs 0..len of the row: whole vectors of 8, then the last ones masked.
+/// [`springs`] over the flat sweep's row of a whole family (`net/flat.rs`), whose mask is 0 at
+/// the wrap-around pairs, pairs of particles no spring joins: their forces are computed like
+/// any other (the caller clears them), but only the springs the mask keeps can report a tension
+/// over the limit (a wrap-around pair spans the net's width).
+#[inline(always)]
+pub(crate) fn springs_in_mask(a: &SpringRow, mut sink: Put) -> bool {
+    // SAFETY: as in `springs`.
+    unsafe { lanes::<Put, true>(a, &mut sink, a.mask.len()) }
+}
+
+/// Springs 0..len of the row: whole vectors of 8, then the last ones masked. `IN_MASK`: a
+/// tension over the limit counts only where the row's mask is positive.
 #[target_feature(enable = "avx512f")]
-fn lanes<S: Wide>(a: &SpringRow, sink: &mut S, len: usize) -> bool {
+fn lanes<S: Wide, const IN_MASK: bool>(a: &SpringRow, sink: &mut S, len: usize) -> bool {
     let (k, kd, rest) = (a.law.stiffness, a.law.damping, a.rest);
     let lim2 = a.tension_limit2();
     let (vk, vkd, vnkr) = (
@@ -141,7 +168,12 @@ fn lanes<S: Wide>(a: &SpringRow, sink: &mut S, len: usize) -> bool {
             d[0],
             _mm512_fmadd_pd(d[1], d[1], _mm512_mul_pd(d[2], d[2])),
         );
-        over |= _mm512_mask_cmp_pd_mask::<_CMP_GT_OQ>(m, l2, vlim2);
+        let counted = if IN_MASK {
+            _mm512_mask_cmp_pd_mask::<_CMP_GT_OQ>(m, load(a.mask), _mm512_setzero_pd())
+        } else {
+            m
+        };
+        over |= _mm512_mask_cmp_pd_mask::<_CMP_GT_OQ>(counted, l2, vlim2);
         // 1/l, 0 where l² ≤ 1e-300 (coincident ends: no direction, no elastic force).
         let whole = _mm512_mask_cmp_pd_mask::<_CMP_GT_OQ>(m, l2, tiny);
         let mut y = _mm512_maskz_rsqrt14_pd(whole, l2);

@@ -1,17 +1,22 @@
 //! The fused step of a net small enough to live in the caches ([`fits`]: the report's 20 × 20
-//! nets and up to [`FLAT_LIMIT`] particles), in builds without AVX-512: the banded sweep's
-//! step (`fused.rs`) to the last bit, with each spring family evaluated in one loop over the
-//! whole grid instead of one call per row. At the report's 20-wide rows the per-row set-up of
-//! the banded sweep (slices, sinks, the rolling rows) cost more than the springs themselves.
+//! nets and up to [`FLAT_LIMIT`] particles): the banded sweep's step (`fused.rs`) to the last
+//! bit, with each spring family evaluated in one loop over the whole grid instead of one call
+//! per row. At the report's 20-wide rows the per-row set-up of the banded sweep (slices, sinks,
+//! the rolling rows) cost more than the springs themselves.
 //!
 //! 1. Each family's springs, from the state at the start of the step: spring t joins particle
 //!    t to t + o (o = dj·nx + di, the family pointing upward), for every t in 0..n − o, into a
-//!    buffer of the family's own. The loop is the banded sweep's masked row loop over one row
-//!    n − o long: the mask is 1 for a whole spring and 0 for a broken one or where t's column
-//!    has no far end (i + di off the grid: the flat loop's wrap-around), whose force comes out
-//!    ±0 and is then set to +0 (so a NaN or an infinity in the state reaches no particle the
-//!    banded sweep keeps finite). The mask multiplies exactly, so a whole spring's force is the
-//!    banded sweep's bits.
+//!    buffer of the family's own. The loop is the one the banded sweep gives the family's rows
+//!    ([`Lanes::put`]), over one row n − o long: with AVX-512 in f64 and relative damping, the
+//!    AVX-512 loop for a family with no broken spring (each spring computed alike wherever it
+//!    falls in the vectors); else the portable loop, masked. The mask is 1 for a whole spring
+//!    and 0 for a broken one or where t's column has no far end (i + di off the grid: the flat
+//!    loop's wrap-around), and only where it is 1 can a spring report a tension over the limit;
+//!    the wrap-around pairs' forces are then set to +0 (so a NaN or an infinity in the state
+//!    reaches no particle the banded sweep keeps finite). The mask multiplies exactly, so a
+//!    whole spring's force is the banded sweep's bits. A family with broken springs, where the
+//!    banded sweep's rows take two loops (AVX-512 for whole rows, the masked one for torn ones:
+//!    [`Lanes::rows_differ`]), is called row by row, each row with its own.
 //! 2. Each particle's force is summed in the banded sweep's order: the springs of the family
 //!    rows two below pulling on it (far ends, in family order), then one below, then the
 //!    springs it is the source of (in family order); the in-row springs' far ends apart, added
@@ -23,7 +28,8 @@
 //! 4. The tension check, where a family's loop found a spring possibly over the limit: each
 //!    spring exactly, in the banded sweep's order (row, family, column).
 
-use super::kernel::{spring_row, Put, SpringRow};
+use super::kernel::{Put, SpringRow};
+use super::lanes::Lanes;
 use super::real::{Real, RowBuf};
 use super::sweep::{FusedReport, Up};
 use super::update::{row_sums as sums_of, update, WriteBack};
@@ -35,7 +41,10 @@ use crate::Vec3s;
 /// the validity mask, and one mask, the sums and `h`: about 250 bytes a particle with six
 /// families, 1 MB at the limit) are meant to stay in the caches; measured (`deforma bench`,
 /// same-minute A/B on a 2-core EPYC with 512 KB of L2 a core), 40 × 40 is 1.5× faster than
-/// the banded sweep and 64 × 64 about even.
+/// the banded sweep and 64 × 64 about even, in AVX2 (Zen 3) and in AVX-512 (the loop of
+/// `avx512.rs`: 20 × 20 structural 3.9–4.2 → 2.1–2.2 µs, 40 × 40 9.4–9.6 → 7.2–7.3 µs,
+/// 64 × 64 21.0–21.7 → 19.8–20.2 µs; structural-shear-bend 8.4 → 4.4, 20.6 → 16.4, 50.1 →
+/// 45.4 µs).
 pub(super) const FLAT_LIMIT: usize = 4096;
 
 /// Whether a net of nx × ny particles takes the flat sweep: at most [`FLAT_LIMIT`] particles.
@@ -66,7 +75,7 @@ pub(crate) struct FlatScratch<R> {
     /// A row in f64 for the force list, in a precision other than f64.
     buf: RowBuf,
     /// Per family: whether its loop found a spring possibly over the limit.
-    over: Vec<bool>,
+    pub(super) over: Vec<bool>,
     /// Stage 2's sums in order: (family, far ends or sources).
     ops: Vec<(usize, bool)>,
 }
@@ -119,6 +128,13 @@ impl<R: Real> FlatScratch<R> {
     }
 }
 
+/// Whether a family's loop is called row by row: a torn one whose whole and torn rows take
+/// different loops ([`Lanes::rows_differ`]). Else one call over the family's whole grid-long
+/// row gives every spring the loop a row call would have.
+fn row_by_row<R: Lanes>(torn: bool, axial: bool) -> bool {
+    torn && R::rows_differ(axial)
+}
+
 /// The offset from a family's source particle to its far end (positive: see [`fits`]).
 fn offset(up: &Up, nx: usize) -> usize {
     (up.dj as isize * nx as isize + up.di) as usize
@@ -127,7 +143,7 @@ fn offset(up: &Up, nx: usize) -> usize {
 impl Net {
     /// [`Net::fused_symplectic_step`] for a net that [`fits`]: the same result, bit for bit.
     #[allow(clippy::too_many_arguments)]
-    pub(super) fn flat_step<R: Real, T: ForceTerm>(
+    pub(super) fn flat_step<R: Lanes, T: ForceTerm>(
         &self,
         x: &mut Vec3s<R>,
         v: &mut Vec3s<R>,
@@ -152,28 +168,41 @@ impl Net {
             let o = offset(up, nx);
             let len = n - o;
             let fam = &self.families[up.fam];
-            let mask: &[R] = if !fam.row_cut.contains(&true) {
+            let torn = fam.row_cut.contains(&true);
+            let mask: &[R] = if !torn {
                 &flat.valid[u][..len]
             } else {
                 self.alive_mask(up, &flat.valid[u][..len], &mut flat.mask[..len]);
                 &flat.mask[..len]
             };
-            let args = SpringRow {
-                xp: [&x[0][..len], &x[1][..len], &x[2][..len]],
-                xq: [&x[0][o..o + len], &x[1][o..o + len], &x[2][o..o + len]],
-                vp: [&v[0][..len], &v[1][..len], &v[2][..len]],
-                vq: [&v[0][o..o + len], &v[1][o..o + len], &v[2][o..o + len]],
-                mask,
-                law: self.law(),
-                rest: up.rest,
-                limit: self.break_force,
-            };
+            // Springs s of the family's loop, stored.
             let [fx, fy, fz] = &mut flat.force[u];
-            let sink = Put([&mut fx[..len], &mut fy[..len], &mut fz[..len]]);
-            over[u] = if axial {
-                spring_row::<R, true, true, _>(&args, sink)
+            let mut springs = |s: std::ops::Range<usize>, intact: bool| {
+                let q = s.start + o..s.end + o;
+                let args = SpringRow {
+                    xp: [&x[0][s.clone()], &x[1][s.clone()], &x[2][s.clone()]],
+                    xq: [&x[0][q.clone()], &x[1][q.clone()], &x[2][q.clone()]],
+                    vp: [&v[0][s.clone()], &v[1][s.clone()], &v[2][s.clone()]],
+                    vq: [&v[0][q.clone()], &v[1][q.clone()], &v[2][q]],
+                    mask: &mask[s.clone()],
+                    law: self.law(),
+                    rest: up.rest,
+                    limit: self.break_force,
+                };
+                let sink = Put([&mut fx[s.clone()], &mut fy[s.clone()], &mut fz[s]]);
+                R::put(&args, intact, axial, sink)
+            };
+            over[u] = if row_by_row::<R>(torn, axial) {
+                // Row by row, each with the banded sweep's loop for it.
+                let mut over = false;
+                for (r, t0) in (0..len).step_by(nx).enumerate() {
+                    let brow = if up.bit_at_target { r + up.dj } else { r };
+                    let intact = r + up.dj < ny && !fam.row_cut[brow];
+                    over |= springs(t0..(t0 + nx).min(len), intact);
+                }
+                over
             } else {
-                spring_row::<R, true, false, _>(&args, sink)
+                springs(0..len, !torn)
             };
             // The wrap-around pairs, which the banded sweep never computes, to +0 (masking
             // them left ±0 for a finite state, but 0 × ∞ = NaN where the state is not).
@@ -253,9 +282,16 @@ impl Net {
         let [ax, ay, az] = flat.acc.split_mut();
         let [x0, x1, x2] = x.split_mut();
         let [v0, v1, v2] = v.split_mut();
+        // A list that adds nothing anywhere (the ball far from the whole net, no other term):
+        // each row's call would leave its forces and its ball force (+0) as they are.
+        let idle = R::idle(terms, [&x0[..n], &x1[..n], &x2[..n]], ball);
         for (r, sum) in row_sums.iter_mut().enumerate() {
             let s = r * nx..(r + 1) * nx;
             let mut ball_force = [0.0; 3];
+            if idle {
+                sum[4..].copy_from_slice(&ball_force);
+                continue;
+            }
             contacts += R::add_row(
                 terms,
                 s.start,

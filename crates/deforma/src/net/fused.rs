@@ -18,7 +18,8 @@
 
 use rayon::prelude::*;
 
-use super::kernel::{spring_row, Both, Sink, SpringRow, Tgt};
+use super::kernel::{Both, SpringRow, Tgt};
+use super::lanes::Lanes;
 use super::real::{Real, RowBuf};
 use super::sweep::{FusedReport, Up};
 use super::update::{update_row, WriteBack};
@@ -59,7 +60,6 @@ pub struct FusedScratch<R = f64> {
     band_rows: usize,
     fixed: bool,
     /// The flat sweep's buffers (a small net: [`super::flat`]).
-    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
     pub(super) flat: super::flat::FlatScratch<R>,
     bands: Vec<Band<R>>,
     /// Per row: Σ|v|² and Σx (x, y, z) of its new state, and the contact force on the ball
@@ -224,7 +224,6 @@ impl Net {
         });
         // From the net every step (a few families): a scratch may serve another net next.
         self.up_families(&mut scratch.ups);
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
         if !scratch.fixed && super::flat::fits(nx, ny) {
             if scratch.row_sums.len() != ny {
                 scratch.row_sums = vec![[0.0; 7]; ny];
@@ -613,70 +612,6 @@ impl<R> Rows<'_, R> {
             (&self.own, (r - self.b0) * nx)
         };
         std::array::from_fn(|a| &src[a][o..o + nx])
-    }
-}
-
-/// The row loop for each sink in one precision: rows with every spring whole and relative
-/// damping (the common case) take the AVX-512 loop in f64 where the build has AVX-512F; every
-/// other row, and f32 everywhere, the portable loop ([`spring_row`], which the compiler
-/// vectorises to the build's width).
-pub(super) trait Lanes: Real {
-    /// Forces on both ends.
-    fn both(a: &SpringRow<Self>, intact: bool, axial: bool, sink: Both<Self>) -> bool;
-    /// Forces on the far ends only.
-    fn tgt(a: &SpringRow<Self>, intact: bool, axial: bool, sink: Tgt<Self>) -> bool;
-}
-
-impl Lanes for f64 {
-    #[inline(always)]
-    fn both(a: &SpringRow, intact: bool, axial: bool, sink: Both) -> bool {
-        wide(a, intact, axial, sink)
-    }
-    #[inline(always)]
-    fn tgt(a: &SpringRow, intact: bool, axial: bool, sink: Tgt) -> bool {
-        wide(a, intact, axial, sink)
-    }
-}
-
-impl Lanes for f32 {
-    #[inline(always)]
-    fn both(a: &SpringRow<f32>, intact: bool, axial: bool, sink: Both<f32>) -> bool {
-        portable(a, intact, axial, sink)
-    }
-    #[inline(always)]
-    fn tgt(a: &SpringRow<f32>, intact: bool, axial: bool, sink: Tgt<f32>) -> bool {
-        portable(a, intact, axial, sink)
-    }
-}
-
-/// Where the forces of springs t..t + 8 go, eight lanes at a time (AVX-512 builds).
-#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
-use super::avx512::Wide;
-/// Nothing to add without AVX-512.
-#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
-trait Wide {}
-#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
-impl<T> Wide for T {}
-
-/// The f64 dispatch: whole rows with relative damping to the AVX-512 loop where the build has
-/// AVX-512F, the rest to the portable loop.
-#[inline(always)]
-fn wide<S: Sink + Wide>(a: &SpringRow, intact: bool, axial: bool, sink: S) -> bool {
-    match (intact, axial) {
-        #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
-        (true, false) => super::avx512::springs(a, sink),
-        _ => portable(a, intact, axial, sink),
-    }
-}
-
-/// Dispatches to the monomorphised portable loop.
-#[inline(always)]
-fn portable<R: Real, S: Sink<R>>(a: &SpringRow<R>, intact: bool, axial: bool, sink: S) -> bool {
-    match (intact, axial) {
-        (true, false) => spring_row::<R, false, false, S>(a, sink),
-        (true, true) => spring_row::<R, false, true, S>(a, sink),
-        (false, false) => spring_row::<R, true, false, S>(a, sink),
-        (false, true) => spring_row::<R, true, true, S>(a, sink),
     }
 }
 

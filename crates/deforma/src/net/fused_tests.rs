@@ -104,8 +104,8 @@ fn fused_step_matches_the_reference_and_is_independent_of_bands() {
         let contacts = contact.add_forces(&xb, n, &mut f);
         assert!(contacts > 0, "the test should exercise contacts");
         let mut results = Vec::new();
-        // 0: the default scratch, which takes the flat sweep for this small net (builds
-        // without AVX-512: `flat.rs`) and must give the banded sweep's bits.
+        // 0: the default scratch, which takes the flat sweep for this small net (`flat.rs`)
+        // and must give the banded sweep's bits.
         for rows in [29, 0, 1, 2, 5, 8] {
             let (mut xo, mut vo) = (x.clone(), v.clone());
             let mut sc = if rows == 0 {
@@ -197,7 +197,7 @@ fn non_finite_input_is_reported() {
     let (net, x, v, w, contact, ball) = setup(DampingMode::Relative, true);
     // A NaN position, an infinite velocity, a finite velocity whose square overflows (the
     // positions stay finite: only Σ|v|² can tell); the default scratch (the flat sweep for
-    // this net where the build has it) and the banded one.
+    // this net) and the banded one.
     for (axis, p, bad) in [(1, 100, f64::NAN), (0, 500, f64::INFINITY), (2, 300, 1e160)] {
         for banded in [false, true] {
             let (mut xo, mut vo) = (x.clone(), v.clone());
@@ -343,7 +343,6 @@ fn a_banded_scratch_refits_when_width_bands_or_band_height_change() {
             (sc.band_rows, sc.bands.len()),
             (rows, s.0.ny.div_ceil(rows))
         );
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
         assert!(sc.flat.force.is_empty(), "{nodes:?} took the flat sweep");
         assert!(step_bits(&s, &mut shared) == fresh, "{nodes:?}");
     }
@@ -366,7 +365,6 @@ fn a_banded_scratch_refits_when_width_bands_or_band_height_change() {
 
 /// The report's net takes the flat sweep and a net over its limit the banded one; the flat
 /// sweep's buffers are made once and kept (a step allocates nothing).
-#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
 #[test]
 fn small_nets_take_the_flat_sweep_and_keep_its_buffers() {
     let ssb = Layout::StructuralShearBend;
@@ -424,5 +422,89 @@ fn small_nets_take_the_flat_sweep_and_keep_its_buffers() {
         let mut sc = FusedScratch::default();
         step_bits(&over, &mut sc);
         assert!(sc.flat.force.is_empty(), "{nodes:?} is over the limit");
+    }
+}
+
+/// The flat loop's tension pre-check counts real springs only: a net in its rest shape flags no
+/// family (its wrap-around pairs, each as long as a row, would: 38 against a tear length of
+/// 2.3 here), and a spring stretched past the limit flags its own family and no other, whatever
+/// the damping mode (AVX-512's loop and the portable one).
+#[test]
+fn the_flat_pre_check_ignores_the_wrap_around_pairs() {
+    for mode in [DampingMode::Relative, DampingMode::Axial] {
+        let (net, _, _, w, contact, ball) = setup_net([20, 20], Layout::Structural, mode, false);
+        let x = net.rest_positions();
+        let v = crate::integrate::zeros3(net.len());
+        let mut sc = FusedScratch::default();
+        let mut s = (net, x, v, w, contact, ball);
+        step_bits(&s, &mut sc);
+        assert_eq!(sc.flat.over, [false, false], "{mode:?} at rest");
+        // Particle (5, 7) 1.0 to the right: its spring to (6, 7), from 2.0 to 1.0 long, is
+        // squeezed, the one from (4, 7) stretched to 3.0 (tension 100 against the limit 30);
+        // its vertical springs tilt, 1.5 to 1.80 long (30.3: over the limit too). Moved up
+        // instead, by 0.9: the vertical spring below it is 2.4 long, those in its row 2.19.
+        let p = 7 * 20 + 5;
+        s.1[0][p] += 1.0;
+        step_bits(&s, &mut sc);
+        assert_eq!(sc.flat.over, [true, true], "{mode:?} moved right");
+        s.1[0][p] -= 1.0;
+        s.1[1][p] += 0.9;
+        step_bits(&s, &mut sc);
+        let (_, vertical) = (sc.ups[0].dj, sc.ups[1].dj);
+        assert_eq!(vertical, 1);
+        assert_eq!(sc.flat.over, [false, true], "{mode:?} moved up");
+    }
+}
+
+/// A term that counts the sweep's row calls and says it is idle or not as told.
+struct Counting {
+    idle: bool,
+    rows: std::sync::atomic::AtomicUsize,
+}
+
+impl crate::term::ForceTerm for Counting {
+    fn acceleration(&self) -> [f64; 3] {
+        [0.0, -9.81, 0.0]
+    }
+    fn add_forces(&self, _: &Vec3s, _: &Vec3s, _: usize, _: &mut Vec3s) -> usize {
+        0
+    }
+    fn add_row(&self, _: &crate::term::Row<'_>, _: [&mut [f64]; 3], _: &mut [f64; 3]) -> usize {
+        self.rows.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        0
+    }
+    fn idle_on(&self, _: [&[f64]; 3], _: [f64; 3]) -> bool {
+        self.idle
+    }
+    fn add_blocks(&self, _: &Vec3s, _: usize, _: f64, _: &mut crate::term::PointBlocks) {}
+    fn energy(&self, _: &Vec3s, _: usize) -> f64 {
+        0.0
+    }
+    fn rates(&self, _: f64) -> (f64, f64) {
+        (0.0, 0.0)
+    }
+    fn add_ball(&self, _: &Vec3s, _: &Vec3s, _: usize, _: &mut [f64; 3]) {}
+    fn prepare(&mut self, _: &Vec3s, _: &Vec3s) {}
+}
+
+/// The flat sweep leaves the force list's row calls out where the list says it is idle on the
+/// whole net, and calls it once a row where not; the banded sweep calls it once a row always.
+#[test]
+fn the_flat_sweep_asks_an_idle_list_nothing() {
+    let (net, x, v, w, _, ball) =
+        setup_net([20, 20], Layout::Structural, DampingMode::Relative, false);
+    for (idle, scratch, calls) in [
+        (true, FusedScratch::default(), 0),
+        (false, FusedScratch::default(), 20),
+        (true, FusedScratch::with_band_rows(20), 20),
+    ] {
+        let mut sc = scratch;
+        let term = Counting {
+            idle,
+            rows: Default::default(),
+        };
+        let (mut xo, mut vo) = (x.clone(), v.clone());
+        net.fused_symplectic_step(&mut xo, &mut vo, &w, &term, ball, 1e-3, &mut sc);
+        assert_eq!(term.rows.into_inner(), calls, "idle {idle}");
     }
 }

@@ -36,10 +36,8 @@ pub(super) struct Both<'a, R = f64>(pub(super) [&'a mut [R]; 3], pub(super) [&'a
 pub(super) struct Tgt<'a, R = f64>(pub(super) [&'a mut [R]; 3]);
 
 /// Stored, one entry per spring (the flat sweep's per-family buffers; the tests' too).
-#[cfg(any(test, not(all(target_arch = "x86_64", target_feature = "avx512f"))))]
 pub(super) struct Put<'a, R = f64>(pub(super) [&'a mut [R]; 3]);
 
-#[cfg(any(test, not(all(target_arch = "x86_64", target_feature = "avx512f"))))]
 impl<R: Real> Sink<R> for Put<'_, R> {
     #[inline(always)]
     fn put(&mut self, t: usize, f: [R; 3]) {

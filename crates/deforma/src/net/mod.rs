@@ -7,10 +7,10 @@ use rayon::prelude::*;
 #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
 mod avx512;
 mod config;
-#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
 mod flat;
 mod fused;
 mod kernel;
+mod lanes;
 pub mod real;
 pub mod spring;
 mod sweep;

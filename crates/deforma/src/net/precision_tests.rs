@@ -163,7 +163,7 @@ fn the_f32_step_is_the_f64_step_to_f32_rounding_and_the_same_bits_for_any_cut() 
         );
         let w32: Vec<f32> = w.iter().map(|&m| m as f32).collect();
         let mut results = Vec::new();
-        // 0: the default scratch (the flat sweep in builds without AVX-512).
+        // 0: the default scratch (the flat sweep).
         for rows in [0, 29, 1, 2, 5, 8] {
             let (mut xs, mut vs) = (narrow(&x), narrow(&v));
             let mut sc = if rows == 0 {

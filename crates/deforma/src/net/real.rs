@@ -64,6 +64,10 @@ pub trait Real:
         ball_force: &mut [f64; 3],
         buf: &mut RowBuf,
     ) -> usize;
+
+    /// [`ForceTerm::idle_on`] for the whole net in this type (`f64` asks the terms; `f32`,
+    /// whose rows reach the terms through an f64 copy, never skips them).
+    fn idle<T: ForceTerm>(terms: &T, x: [&[Self]; 3], ball: [f64; 3]) -> bool;
 }
 
 /// A row in f64 for [`Real::add_row`] in another precision (empty for f64), kept between rows.
@@ -114,6 +118,10 @@ impl Real for f64 {
         _: &mut RowBuf,
     ) -> usize {
         terms.add_row(&Row { p0, x, v, ball }, acc, ball_force)
+    }
+    #[inline(always)]
+    fn idle<T: ForceTerm>(terms: &T, x: [&[f64]; 3], ball: [f64; 3]) -> bool {
+        terms.idle_on(x, ball)
     }
 }
 
@@ -188,5 +196,8 @@ impl Real for f32 {
             }
         }
         contacts
+    }
+    fn idle<T: ForceTerm>(_: &T, _: [&[f32]; 3], _: [f64; 3]) -> bool {
+        false
     }
 }

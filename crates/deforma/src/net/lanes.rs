@@ -1,0 +1,105 @@
+//! The row loop each sweep calls, per float type ([`Lanes`]): the AVX-512 loop (`avx512.rs`)
+//! for f64 rows with every spring whole and relative damping where the build has AVX-512F, the
+//! portable loop ([`spring_row`], `kernel.rs`) for every other row and for f32. The banded sweep
+//! (`fused.rs`) and the flat one (`flat.rs`) both dispatch through it, so a spring takes the
+//! same loop, and has the same bits, in either.
+
+use super::kernel::{spring_row, Both, Put, Sink, SpringRow, Tgt};
+use super::real::Real;
+
+/// The row loop for each sink in one precision: rows with every spring whole and relative
+/// damping (the common case) take the AVX-512 loop in f64 where the build has AVX-512F; every
+/// other row, and f32 everywhere, the portable loop ([`spring_row`], which the compiler
+/// vectorises to the build's width).
+pub(super) trait Lanes: Real {
+    /// Forces on both ends.
+    fn both(a: &SpringRow<Self>, intact: bool, axial: bool, sink: Both<Self>) -> bool;
+    /// Forces on the far ends only.
+    fn tgt(a: &SpringRow<Self>, intact: bool, axial: bool, sink: Tgt<Self>) -> bool;
+    /// The flat sweep's loop over a family's springs (`net/flat.rs`), each force stored: the
+    /// loop the banded sweep gives a row with every spring whole (`intact`) or not, always
+    /// masked by `a.mask` (0 at the wrap-around pairs) as far as the tension check goes.
+    fn put(a: &SpringRow<Self>, intact: bool, axial: bool, sink: Put<Self>) -> bool;
+    /// Whether the banded sweep's rows of one family may take two different loops (whole and
+    /// torn rows, with this damping mode), so the flat sweep must call the loop row by row
+    /// for a torn family to give the same bits.
+    fn rows_differ(axial: bool) -> bool;
+}
+
+impl Lanes for f64 {
+    #[inline(always)]
+    fn both(a: &SpringRow, intact: bool, axial: bool, sink: Both) -> bool {
+        wide(a, intact, axial, sink)
+    }
+    #[inline(always)]
+    fn tgt(a: &SpringRow, intact: bool, axial: bool, sink: Tgt) -> bool {
+        wide(a, intact, axial, sink)
+    }
+    #[inline(always)]
+    fn put(a: &SpringRow, intact: bool, axial: bool, sink: Put) -> bool {
+        match (intact, axial) {
+            #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+            (true, false) => super::avx512::springs_in_mask(a, sink),
+            _ => masked(a, axial, sink),
+        }
+    }
+    fn rows_differ(axial: bool) -> bool {
+        cfg!(all(target_arch = "x86_64", target_feature = "avx512f")) && !axial
+    }
+}
+
+impl Lanes for f32 {
+    #[inline(always)]
+    fn both(a: &SpringRow<f32>, intact: bool, axial: bool, sink: Both<f32>) -> bool {
+        portable(a, intact, axial, sink)
+    }
+    #[inline(always)]
+    fn tgt(a: &SpringRow<f32>, intact: bool, axial: bool, sink: Tgt<f32>) -> bool {
+        portable(a, intact, axial, sink)
+    }
+    #[inline(always)]
+    fn put(a: &SpringRow<f32>, _intact: bool, axial: bool, sink: Put<f32>) -> bool {
+        masked(a, axial, sink)
+    }
+    fn rows_differ(_axial: bool) -> bool {
+        false
+    }
+}
+
+/// Where the forces of springs t..t + 8 go, eight lanes at a time (AVX-512 builds).
+#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+use super::avx512::Wide;
+/// Nothing to add without AVX-512.
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+trait Wide {}
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+impl<T> Wide for T {}
+
+/// The f64 dispatch: whole rows with relative damping to the AVX-512 loop where the build has
+/// AVX-512F, the rest to the portable loop.
+#[inline(always)]
+fn wide<S: Sink + Wide>(a: &SpringRow, intact: bool, axial: bool, sink: S) -> bool {
+    match (intact, axial) {
+        #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+        (true, false) => super::avx512::springs(a, sink),
+        _ => portable(a, intact, axial, sink),
+    }
+}
+
+/// Dispatches to the monomorphised portable loop.
+#[inline(always)]
+fn portable<R: Real, S: Sink<R>>(a: &SpringRow<R>, intact: bool, axial: bool, sink: S) -> bool {
+    match (intact, axial) {
+        (true, false) => spring_row::<R, false, false, S>(a, sink),
+        (true, true) => spring_row::<R, false, true, S>(a, sink),
+        (false, false) => spring_row::<R, true, false, S>(a, sink),
+        (false, true) => spring_row::<R, true, true, S>(a, sink),
+    }
+}
+
+/// The portable loop with the mask applied (a whole spring's force has the unmasked loop's
+/// bits: the mask multiplies exactly).
+#[inline(always)]
+fn masked<R: Real>(a: &SpringRow<R>, axial: bool, sink: Put<R>) -> bool {
+    portable(a, false, axial, sink)
+}
