@@ -288,20 +288,18 @@ impl Net {
         for (r, sum) in row_sums.iter_mut().enumerate() {
             let s = r * nx..(r + 1) * nx;
             let mut ball_force = [0.0; 3];
-            if idle {
-                sum[4..].copy_from_slice(&ball_force);
-                continue;
+            if !idle {
+                contacts += R::add_row(
+                    terms,
+                    s.start,
+                    [&x0[s.clone()], &x1[s.clone()], &x2[s.clone()]],
+                    [&v0[s.clone()], &v1[s.clone()], &v2[s.clone()]],
+                    ball,
+                    [&mut ax[s.clone()], &mut ay[s.clone()], &mut az[s]],
+                    &mut ball_force,
+                    &mut flat.buf,
+                );
             }
-            contacts += R::add_row(
-                terms,
-                s.start,
-                [&x0[s.clone()], &x1[s.clone()], &x2[s.clone()]],
-                [&v0[s.clone()], &v1[s.clone()], &v2[s.clone()]],
-                ball,
-                [&mut ax[s.clone()], &mut ay[s.clone()], &mut az[s]],
-                &mut ball_force,
-                &mut flat.buf,
-            );
             sum[4..].copy_from_slice(&ball_force);
         }
         let [hx, hy, hz] = flat.h.split_mut();

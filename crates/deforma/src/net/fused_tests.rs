@@ -450,8 +450,7 @@ fn the_flat_pre_check_ignores_the_wrap_around_pairs() {
         s.1[0][p] -= 1.0;
         s.1[1][p] += 0.9;
         step_bits(&s, &mut sc);
-        let (_, vertical) = (sc.ups[0].dj, sc.ups[1].dj);
-        assert_eq!(vertical, 1);
+        assert_eq!(sc.ups[1].dj, 1, "the second family is the vertical one");
         assert_eq!(sc.flat.over, [false, true], "{mode:?} moved up");
     }
 }

@@ -13,10 +13,17 @@ use std::sync::Arc;
 use rayon::prelude::*;
 
 use super::fft::{FieldOut, SpectralField, SpectralSea};
-use super::wave::Wave;
+use super::wave::{unit_or_up, Wave};
 
 /// Points at and above which [`HeightMap::update`] splits the rows over threads.
 pub const PARALLEL_THRESHOLD: usize = 16_384;
+
+/// Whether an update of a map of nx × nz points runs its rows in parallel: at least
+/// [`PARALLEL_THRESHOLD`] points. Each point is computed on its own from the same tables and
+/// the height range is a min and a max, so this decides the speed alone, never a bit.
+fn parallel_rows(nx: usize, nz: usize) -> bool {
+    nx * nz >= PARALLEL_THRESHOLD
+}
 
 /// A grid of `nx × nz` points over `size`, centred on the origin, displaced by waves.
 #[derive(Debug, Clone)]
@@ -106,6 +113,11 @@ impl HeightMap {
         let mut map = HeightMap::new(nx + 1, nz + 1, sea.size);
         map.spectral = Some(Box::new(SpectralField::new(sea)));
         map
+    }
+
+    /// Whether the tables were built, and for these waves (else the update rebuilds them).
+    fn plan_is_for(&self, waves: &[Wave]) -> bool {
+        self.plan.built && self.plan.waves.as_slice() == waves
     }
 
     /// The spectrum sea this map synthesises, if it is one's.
@@ -401,29 +413,4 @@ fn fill_row(
         i0 += n;
     }
     (lo, hi)
-}
-
-/// `n` over its length; straight up where that is 0 or NaN (a slope that is not defined).
-#[inline(always)]
-fn unit_or_up(n: [f64; 3]) -> [f64; 3] {
-    let l = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
-    if l > 0.0 {
-        [n[0] / l, n[1] / l, n[2] / l]
-    } else {
-        [0.0, 1.0, 0.0]
-    }
-}
-
-/// Whether an update of a map of nx × nz points runs its rows in parallel: at least
-/// [`PARALLEL_THRESHOLD`] points. Each point is computed on its own from the same tables and
-/// the height range is a min and a max, so this decides the speed alone, never a bit.
-fn parallel_rows(nx: usize, nz: usize) -> bool {
-    nx * nz >= PARALLEL_THRESHOLD
-}
-
-impl HeightMap {
-    /// Whether the tables were built, and for these waves (else the update rebuilds them).
-    fn plan_is_for(&self, waves: &[Wave]) -> bool {
-        self.plan.built && self.plan.waves.as_slice() == waves
-    }
 }

@@ -322,6 +322,13 @@ pub fn normal_from_partials(dx: [f64; 3], dz: [f64; 3]) -> [f64; 3] {
         dz[2] * dx[0] - dz[0] * dx[2],
         dz[0] * dx[1] - dz[1] * dx[0],
     ];
+    unit_or_up(n)
+}
+
+/// `n` over its length; straight up where that length is 0, infinite or NaN (a slope that is
+/// not defined). The height map's normals use it too.
+#[inline(always)]
+pub(super) fn unit_or_up(n: [f64; 3]) -> [f64; 3] {
     let l = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
     if l > 0.0 && l.is_finite() {
         [n[0] / l, n[1] / l, n[2] / l]

@@ -99,6 +99,11 @@ fn the_normal_is_the_unit_up_facing_perpendicular_of_the_partials() {
         up
     );
     assert_eq!(normal_from_partials([1.0, 0.0, 0.0], [0.0, 0.0, 1.0]), up);
+    // Finite partials whose normal's length overflows (|n|² ≈ 2e400): flat, not a zero vector.
+    assert_eq!(
+        normal_from_partials([1.0, 1e200, 0.0], [0.0, 1e200, 1.0]),
+        up
+    );
 }
 
 #[test]
