@@ -48,7 +48,9 @@ if [ ${#files[@]} -eq 0 ]; then
          crates/deforma/src/goal/monitor.rs crates/deforma/src/waves/wave.rs crates/deforma/src/waves/ball.rs
          crates/deforma/src/waves/spectrum.rs crates/deforma/src/waves/fft.rs crates/deforma/src/waves/trig.rs
          crates/deforma/src/waves/stream.rs crates/deforma/src/waves/mod.rs
-         crates/deforma/src/waves/heightmap.rs crates/deforma/src/waves/surface.rs)
+         crates/deforma/src/waves/heightmap.rs crates/deforma/src/waves/surface.rs
+         crates/deforma/src/collide.rs crates/deforma/src/wind.rs crates/deforma/src/goal/hands.rs
+         crates/deforma/src/events.rs crates/deforma/src/body.rs crates/deforma/src/sea.rs)
 fi
 args+=(--timeout "$timeout")
 for f in "${files[@]}"; do args+=(--file "$f"); done

@@ -14,13 +14,6 @@ pub struct Ball {
     pub mass: f64,
 }
 
-impl Ball {
-    /// Volume of the sphere, cubic units.
-    pub fn volume(&self) -> f64 {
-        4.0 / 3.0 * std::f64::consts::PI * self.radius.powi(3)
-    }
-}
-
 /// `[ball]`: the ball. In a goal scene it is shot at the net (`radius`, `mass`, `velocity`,
 /// `distance`); in a sea scene it is the beach ball (`radius`, `mass` or `density`, `position`,
 /// `mode`, `water_density`).
@@ -167,3 +160,68 @@ pub const KEYS: &[(&str, &str)] = &[
     ("ball.fixed", "goal: the ball is held where it starts (true | false)"),
     ("ball.drag", "sea, buoyant: water drag rate, 1/s: force -drag * displaced water mass * relative velocity"),
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The key a goal ball's check refuses, or `None` when it passes.
+    fn refused(b: &BallConfig) -> Option<String> {
+        match b.validate_goal() {
+            Ok(()) => None,
+            Err(SceneError::Invalid { key, .. }) => Some(key),
+            Err(e) => panic!("not a range error: {e}"),
+        }
+    }
+
+    fn with(f: impl FnOnce(&mut BallConfig)) -> Option<String> {
+        let mut b = BallConfig::default();
+        f(&mut b);
+        refused(&b)
+    }
+
+    /// Each value of a goal ball at its range's edge, on both sides, refused by its key; the
+    /// sea ball's keys refused on a goal ball.
+    #[test]
+    fn a_goal_ball_is_checked_key_by_key() {
+        let key = |k: &str| Some(k.to_string());
+        assert_eq!(refused(&BallConfig::default()), None);
+        assert_eq!(with(|b| b.radius = 0.0), key("ball.radius"));
+        assert_eq!(with(|b| b.radius = 1e-300), None);
+        assert_eq!(with(|b| b.mass = Some(0.0)), key("ball.mass"));
+        assert_eq!(with(|b| b.mass = Some(1e-300)), None);
+        assert_eq!(with(|b| b.distance = 0.0), key("ball.distance"));
+        assert_eq!(with(|b| b.distance = 1e-300), None);
+        assert_eq!(with(|b| b.velocity[1] = f64::NAN), key("ball.velocity"));
+        assert_eq!(with(|b| b.mode = BallMode::Buoyant), key("ball.mode"));
+        assert_eq!(with(|b| b.position[2] = 1.0), key("ball.position"));
+        assert_eq!(with(|b| b.water_density = 0.002), key("ball.water_density"));
+        assert_eq!(with(|b| b.density = Some(0.001)), key("ball.density"));
+        assert_eq!(with(|b| b.drag = Some(8.0)), key("ball.drag"));
+        assert_eq!(with(|b| b.fixed = true), None);
+        assert_eq!(BallConfig::default().goal_mass(), GOAL_MASS);
+        assert_eq!(with(|b| b.mass = Some(2.5)), None);
+    }
+
+    /// ½ m |v|² must be a finite number: just below the largest float it passes, above it the
+    /// check names the larger of m and |v|² (the velocity on a tie).
+    #[test]
+    fn the_ball_s_kinetic_energy_must_be_finite() {
+        let key = |k: &str| Some(k.to_string());
+        let ball = |m: f64, v: [f64; 3]| {
+            with(|b| {
+                b.mass = Some(m);
+                b.velocity = v;
+            })
+        };
+        // m |v|² = 3e308 overflows, ½ m |v|² = 1.5e308 does not.
+        assert_eq!(ball(3.0, [1e154, 0.0, 0.0]), None);
+        assert_eq!(ball(3.0, [0.0, 0.0, -1e154]), None);
+        assert_eq!(ball(3.0, [1e154, 1e154, 0.0]), key("ball.velocity"));
+        // ½ m |v|² = 1.5e310 from m = 3e10 and |v|² = 1e300.
+        assert_eq!(ball(3e10, [0.0, 1e150, 0.0]), key("ball.velocity"));
+        assert_eq!(ball(1e300, [1e5, 0.0, 0.0]), key("ball.mass"));
+        let two = |e: i32| 2f64.powi(e);
+        assert_eq!(ball(two(600), [two(300), 0.0, 0.0]), key("ball.velocity"));
+    }
+}

@@ -80,10 +80,10 @@ impl SpatialHash {
     ) {
         out.clear();
         let n = x[0].len();
-        if n < 2 || radius.is_nan() || radius <= 0.0 {
+        if radius.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             return;
         }
-        let size = 2 * n;
+        let size = table_size(n);
         let inv = 1.0 / radius;
         self.cell.clear();
         self.cell.extend((0..n).map(|p| {
@@ -119,7 +119,7 @@ impl SpatialHash {
             for dz in -1..=1i64 {
                 for dy in -1..=1i64 {
                     for dx in -1..=1i64 {
-                        let s = Self::slot([c[0] + dx, c[1] + dy, c[2] + dz], size);
+                        let s = Self::slot(offset_cell(c, [dx, dy, dz]), size);
                         for &q in &self.entries[self.start[s] as usize..self.start[s + 1] as usize]
                         {
                             let q = q as usize;
@@ -323,7 +323,7 @@ impl SelfCollision {
                 }
                 let c = gap / w;
                 let vn: f64 = (0..3).map(|a| (v[a][q] - v[a][p]) * u[a]).sum();
-                let dv = if vn < 0.0 { vn / w } else { 0.0 };
+                let dv = (vn / w).min(0.0); // only an approach is removed
                 for a in 0..3 {
                     x[a][p] -= wp * c * u[a];
                     x[a][q] += wq * c * u[a];
@@ -486,3 +486,19 @@ mod tests {
         assert!((v[2][25] + 1.5).abs() < 1e-12 && (v[2][0] + 1.5).abs() < 1e-12);
     }
 }
+
+/// The hash's table: twice as many slots as points (fewer shared slots; any size finds the
+/// same pairs, every candidate being checked by its distance).
+fn table_size(n: usize) -> usize {
+    2 * n
+}
+
+/// Cell `c` moved by `d` (the search visits d over −1..=1 on each axis, so c − d would visit
+/// the same 27 cells).
+fn offset_cell(c: [i64; 3], d: [i64; 3]) -> [i64; 3] {
+    [c[0] + d[0], c[1] + d[1], c[2] + d[2]]
+}
+
+#[cfg(test)]
+#[path = "collide_tests.rs"]
+mod pair_tests;

@@ -432,4 +432,77 @@ mod tests {
         let e = validate(&[nothing], [20, 20], 3.0).unwrap_err().to_string();
         assert!(e.starts_with("events.0.release"), "{e}");
     }
+
+    /// Against an independent test: p0 + s (p1 − p0) = q0 + t (q1 − q0) solved by Cramer's
+    /// rule, a proper crossing where 0 < s < 1 and 0 < t < 1; 2 000 segment pairs with every
+    /// coordinate different (none near a touch, a parallel or an end, where the reference
+    /// itself rounds), each in all four orders of its ends and with the segments swapped.
+    #[test]
+    fn crossing_agrees_with_the_parametric_solution() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 20.0 - 10.0
+        };
+        let (mut crossing, mut tested) = (0, 0);
+        while tested < 2000 {
+            let [p0, p1, q0, q1]: [[f64; 2]; 4] = std::array::from_fn(|_| [next(), next()]);
+            let (r, e) = (
+                [p1[0] - p0[0], p1[1] - p0[1]],
+                [q1[0] - q0[0], q1[1] - q0[1]],
+            );
+            let den = r[0] * e[1] - r[1] * e[0];
+            let w = [q0[0] - p0[0], q0[1] - p0[1]];
+            let s = (w[0] * e[1] - w[1] * e[0]) / den;
+            let t = (w[0] * r[1] - w[1] * r[0]) / den;
+            let near = |v: f64| v.abs() < 1e-6 || (v - 1.0).abs() < 1e-6;
+            if den.abs() < 1e-6 || near(s) || near(t) {
+                continue;
+            }
+            tested += 1;
+            let want = s > 0.0 && s < 1.0 && t > 0.0 && t < 1.0;
+            crossing += want as u32;
+            for (a, b, c, d) in [
+                (p0, p1, q0, q1),
+                (p1, p0, q0, q1),
+                (p0, p1, q1, q0),
+                (p1, p0, q1, q0),
+            ] {
+                assert_eq!(
+                    segments_cross(a, b, c, d),
+                    want,
+                    "{a:?} {b:?} / {c:?} {d:?}"
+                );
+                assert_eq!(
+                    segments_cross(c, d, a, b),
+                    want,
+                    "{c:?} {d:?} / {a:?} {b:?}"
+                );
+            }
+        }
+        assert!(
+            crossing > 200 && crossing < 1800,
+            "{crossing} of 2000 cross"
+        );
+    }
+
+    /// An end lying exactly on the other segment (a T) is a touch, not a crossing, whichever
+    /// end it is and on whichever side the segment's other end lies.
+    #[test]
+    fn an_end_on_the_other_segment_is_no_crossing() {
+        let (a, b) = ([0.0, 0.0], [4.0, 0.0]);
+        for side in [3.0, -3.0] {
+            let (on, off) = ([2.0, 0.0], [1.0, side]);
+            assert!(!segments_cross(on, off, a, b), "p0 on q, {side}");
+            assert!(!segments_cross(off, on, a, b), "p1 on q, {side}");
+            assert!(!segments_cross(a, b, on, off), "q0 on p, {side}");
+            assert!(!segments_cross(a, b, off, on), "q1 on p, {side}");
+            // Moved off the line by a little, across it: a crossing.
+            let past = [2.0, -side * 1e-9];
+            assert!(segments_cross(past, off, a, b), "{side}");
+            assert!(segments_cross(a, b, off, past), "{side}");
+        }
+    }
 }

@@ -359,3 +359,132 @@ pub struct BallSummary {
     /// Largest gap between where the ball floats and the surface under it, over the run.
     pub max_surface_gap: f64,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sea(name: &str, sets: &[&str]) -> SeaSim {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        let scene = Scene::from_toml_with(Scene::builtin_text(name).unwrap(), &sets).unwrap();
+        SeaSim::new(&scene).unwrap()
+    }
+
+    /// The built-in directional wave: height 50 sin(2π x / 1000 + 2π · 500 t / 1000) (no
+    /// horizontal motion, so the query is exact), read at any time; the ball between steps
+    /// on the surface at that time; the gap measured from where the ball floats.
+    #[test]
+    fn the_surface_and_the_ball_are_read_at_any_time() {
+        let mut s = sea("directional-wave", &[]);
+        assert_eq!(s.resolution(), [121, 121]);
+        let tau = std::f64::consts::TAU;
+        let h = |x: f64, t: f64| 50.0 * (tau * x / 1000.0 + tau * 500.0 * t / 1000.0).sin();
+        s.run(7).unwrap();
+        for (x, z, t) in [
+            (120.0, -40.0, 0.1),
+            (-333.0, 250.0, 0.37),
+            (10.0, 0.0, s.time),
+        ] {
+            assert!(
+                (s.surface_height_at(x, z, t) - h(x, t)).abs() < 1e-9,
+                "{x} {t}"
+            );
+        }
+        assert!((s.surface_height(120.0, -40.0) - h(120.0, s.time)).abs() < 1e-9);
+        let now = s.ball.unwrap();
+        for t in [s.time, s.time + 0.4 * s.dt, s.time + 0.125] {
+            let b = s.ball_at(t).unwrap();
+            let on = s.surface_height_at(b.position[0], b.position[2], t);
+            assert!((b.position[1] - b.float_offset - on).abs() < 1e-9, "t {t}");
+            assert!(s.surface_gap(&b, t) < 1e-9);
+        }
+        assert!((s.ball_at(s.time + 0.125).unwrap().position[1] - now.position[1]).abs() > 1.0);
+        let mut up = now;
+        up.position[1] += 10.0;
+        assert!((s.surface_gap(&up, s.time) - 10.0).abs() < 1e-9);
+        up.position[1] -= 20.0;
+        assert!((s.surface_gap(&up, s.time) - 10.0).abs() < 1e-9);
+        // No ball, no ball at any time.
+        s.ball = None;
+        assert!(s.ball_at(s.time).is_none());
+    }
+
+    /// A buoyant ball whose state is not finite stops the run with the quantity named.
+    #[test]
+    fn a_non_finite_ball_stops_the_run_naming_it() {
+        let mut s = sea("directional-wave", &["ball.mode=buoyant"]);
+        s.step().unwrap();
+        s.ball.as_mut().unwrap().velocity[1] = f64::NAN;
+        let e = s.step().unwrap_err().to_string();
+        assert!(e.contains("the beach ball's"), "{e}");
+    }
+
+    /// A spectrum sea's summary: the significant height 4 √m0 of its spectrum and 4 √E of its
+    /// realised surface; the peak's wavelength and period, which in deep water (the built-in
+    /// ocean) satisfy the dispersion relation L = g T² / 2π.
+    #[test]
+    fn a_spectrum_sea_reports_its_significant_heights_and_peak() {
+        let s = sea("ocean", &["sea.resolution=[32, 32]"]);
+        let sp = s.spectrum.clone().unwrap();
+        let info = s.summary("ocean").sea.spectrum.unwrap();
+        assert_eq!(info.significant_height, 4.0 * sp.m0.sqrt());
+        assert_eq!(info.surface_height, 4.0 * sp.energy.sqrt());
+        assert!(info.significant_height > 0.0 && info.surface_height > 0.0);
+        let (l, t, g) = (info.peak_wavelength, info.peak_period, -s.gravity[1]);
+        let tau = std::f64::consts::TAU;
+        assert!((l - g * t * t / tau).abs() < 1e-9 * l, "L {l}, T {t}");
+        assert!((l * sp.spectrum.peak_wavenumber() - tau).abs() < 1e-12);
+    }
+
+    /// The buoyant ball's step is stable while (ω dt)² + 2 c dt < 4 (ω² = ρ_w g π R² / m,
+    /// c = drag ρ_w V / m): the linearised heave y'' = −ω² y − c y' stepped by symplectic Euler
+    /// with the drag at the step's start stays bounded just below the limit dt* and grows just
+    /// above it, and the scene is taken at 0.99 dt* and refused at 1.01 dt*, naming sim.dt and
+    /// dt*.
+    #[test]
+    fn the_buoyant_step_limit_is_the_heave_s_stability_limit() {
+        let s = sea("directional-wave", &["ball.mode=buoyant"]);
+        let b = s.ball.unwrap();
+        let g = -s.gravity[1];
+        let pi = std::f64::consts::PI;
+        let w2 = b.water_density * g * pi * b.radius * b.radius / b.mass;
+        let volume = 4.0 / 3.0 * pi * b.radius.powi(3);
+        let c = b.drag * b.water_density * volume / b.mass;
+        let limit = (-c + (c * c + 4.0 * w2).sqrt()) / w2;
+        let heave = |dt: f64| {
+            let (mut y, mut v) = (1.0f64, 0.0f64);
+            for _ in 0..20_000 {
+                v += dt * (-w2 * y - c * v);
+                y += dt * v;
+            }
+            y.abs().max(v.abs() * dt)
+        };
+        assert!(heave(0.99 * limit) < 10.0, "{}", heave(0.99 * limit));
+        assert!(heave(1.01 * limit) > 1e6, "{}", heave(1.01 * limit));
+        let at = |dt: f64| {
+            let sets = [format!("sim.dt={dt:e}"), "ball.mode=buoyant".to_string()];
+            let scene =
+                Scene::from_toml_with(Scene::builtin_text("directional-wave").unwrap(), &sets)
+                    .unwrap();
+            SeaSim::new(&scene).map(|_| ()).map_err(|e| e.to_string())
+        };
+        assert_eq!(at(0.99 * limit), Ok(()));
+        let e = at(1.01 * limit).unwrap_err();
+        assert!(e.starts_with("sim.dt"), "{e}");
+        assert!(e.contains(&format!("sim.dt < {limit:.3e}")), "{e}");
+        // A kinematic ball has no such limit.
+        let sets = ["sim.dt=0.5".to_string()];
+        let scene =
+            Scene::from_toml_with(Scene::builtin_text("directional-wave").unwrap(), &sets).unwrap();
+        assert!(SeaSim::new(&scene).is_ok());
+    }
+
+    /// A buoyant ball asked for at the present time is the ball as it is.
+    #[test]
+    fn the_buoyant_ball_now_is_the_ball() {
+        let mut s = sea("directional-wave", &["ball.mode=buoyant"]);
+        s.run(3).unwrap();
+        assert_eq!(s.ball_at(s.time), s.ball);
+        assert_ne!(s.ball_at(s.time + s.dt), s.ball);
+    }
+}

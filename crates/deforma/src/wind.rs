@@ -325,8 +325,8 @@ impl ForceTerm for Wind {
     fn add_blocks(&self, x: &Vec3s, n: usize, h: f64, blocks: &mut PointBlocks) {
         let air = self.air();
         let wl = dot(air, air).sqrt();
-        if wl == 0.0 || self.drag == 0.0 || self.air_density == 0.0 {
-            return;
+        if wl == 0.0 {
+            return; // still air: c would be 0/0 (no drag or no density: every coefficient 0)
         }
         let mut normal = vec![[0.0f64; 3]; n];
         let mut coef = vec![0.0f64; n];
@@ -352,7 +352,8 @@ impl ForceTerm for Wind {
         for p in 0..n {
             let u = normal[p];
             let l = dot(u, u).sqrt();
-            if l > 0.0 && coef[p] > 0.0 {
+            // (A zero coefficient adds nothing: `PointBlocks::add` skips cu = 0.)
+            if l > 0.0 {
                 PointBlocks::add(
                     &mut blocks.to_ground[p],
                     [u[0] / l, u[1] / l, u[2] / l],
@@ -399,3 +400,7 @@ impl Wind {
         self.prepared = out;
     }
 }
+
+#[cfg(test)]
+#[path = "wind_tests.rs"]
+mod tests;

@@ -392,3 +392,155 @@ fn point_and_ball_grabs_as_events_are_the_calls() {
     // The ball was held: it did not fly on at −500 units/s.
     assert!(by_scene.ball_position()[1] > 50.0);
 }
+
+#[test]
+fn a_node_outside_the_net_is_refused_at_its_edge() {
+    // The report's net is 20 × 20: i and j run 0..=19, each checked on its own.
+    let mut s = goal(&[]);
+    for (node, ok) in [
+        ([19, 19], true),
+        ([19, 0], true),
+        ([20, 0], false),
+        ([0, 20], false),
+        ([20, 19], false),
+        ([19, 20], false),
+    ] {
+        match s.pin(node) {
+            Ok(_) => assert!(ok, "{node:?} taken"),
+            Err(e) => {
+                assert!(!ok, "{node:?} refused: {e}");
+                let e = e.to_string();
+                assert!(
+                    e.starts_with("pin") && e.contains("i < 20 and j < 20"),
+                    "{e}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_node_pinned_and_freed_again_moves_as_if_never_pinned() {
+    // Pinned and freed at the start (at rest, so the pin's velocity reset changes nothing):
+    // its mass is the net's again, the run (through the ball's hit) the same bits as one never
+    // touched, on every integrator path.
+    for path in [
+        "explicit-euler",
+        "symplectic-euler",
+        "rk4",
+        "implicit-euler",
+    ] {
+        let set = format!("sim.integrator={path}");
+        let mut touched = goal(&[&set]);
+        let mut plain = goal(&[&set]);
+        assert!(touched.pin([10, 10]).unwrap());
+        assert!(touched.unpin([10, 10]).unwrap());
+        assert!(!touched.unpin([10, 10]).unwrap());
+        touched.run(600).unwrap();
+        plain.run(600).unwrap();
+        assert_eq!(touched.state().x, plain.state().x, "{path}");
+        assert_eq!(touched.state().v, plain.state().v, "{path}");
+    }
+}
+
+#[test]
+fn a_grab_refuses_what_it_cannot_hold() {
+    let mut s = goal(&[]);
+    let n = s.ball_index() + 1;
+    let to = [0.0, 0.0, 0.0];
+    for (held, ok) in [
+        (vec![], false),
+        (vec![(n, 1.0)], false),
+        (vec![(n - 1, 1.0)], true),
+        (vec![(0, f64::NAN)], false),
+        (vec![(0, f64::INFINITY)], false),
+        (vec![(0, -0.25), (1, 1.25)], false),
+        (vec![(0, 0.5), (1, 0.5 + 2e-9)], false),
+        (vec![(0, 0.5), (1, 0.5 + 5e-10)], true),
+        (vec![(2, 0.5)], false),
+        (vec![(3, 1.5)], false),
+    ] {
+        match s.grab(held.clone(), to) {
+            Ok(()) => assert!(ok, "{held:?} taken"),
+            Err(e) => {
+                assert!(!ok, "{held:?} refused: {e}");
+                assert!(e.to_string().starts_with("grab"), "{e}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_drag_moves_the_grab_that_holds_the_particle() {
+    // Two hands, each holding a node where it is; the second dragged 30 units out of the
+    // plane: that node follows, the first stays held, a node no hand holds is not dragged.
+    let mut s = goal(&["ball.distance=1e6"]);
+    let (p, q) = (45, 250);
+    let (xp, xq) = (s.state().position(p), s.state().position(q));
+    s.grab(vec![(p, 1.0)], xp).unwrap();
+    s.grab(vec![(q, 1.0)], xq).unwrap();
+    assert!(!s.move_grab(7, [0.0; 3]).unwrap());
+    let to = [xq[0], xq[1], xq[2] + 30.0];
+    assert!(s.move_grab(q, to).unwrap());
+    settle(&mut s, q, to, 30.0);
+    let x = s.state().position(p);
+    let d = ((x[0] - xp[0]).powi(2) + (x[1] - xp[1]).powi(2) + (x[2] - xp[2]).powi(2)).sqrt();
+    assert!(d < 1.0, "the first hand's node moved {d}");
+    assert!(s.release(p));
+    assert!(!s.release(p));
+    assert!(s.move_grab(q, xq).unwrap());
+}
+
+#[test]
+fn a_cut_that_crosses_no_spring_changes_nothing() {
+    // Mid-run, after the ball's hit, a stroke far from the net: no spring cut, and the
+    // divergence watch keeps its reference (its budget is the run's, not re-measured from
+    // now: 375 000 then, about 90 000 re-measured at step 600), the state its bits.
+    let mut s = goal(&[]);
+    let mut plain = goal(&[]);
+    s.run(600).unwrap();
+    plain.run(600).unwrap();
+    let budget = s.energy_budget();
+    assert_eq!(
+        s.cut_along([5000.0, 5000.0, 0.0], [6000.0, 5000.0, 0.0])
+            .unwrap(),
+        0
+    );
+    assert_eq!(s.cuts(), 0);
+    assert_eq!(s.energy_budget(), budget);
+    s.run(100).unwrap();
+    plain.run(100).unwrap();
+    assert_eq!(s.state().x, plain.state().x);
+    assert_eq!(s.energy_budget(), plain.energy_budget());
+    // A stroke that does cut: the watch re-measures its reference from the state now (a
+    // second re-measure changes nothing).
+    assert!(
+        s.cut_along([5.0, -1000.0, 0.0], [5.0, 1000.0, 0.0])
+            .unwrap()
+            > 0
+    );
+    let after = s.energy_budget();
+    assert_ne!(after, budget);
+    s.rebase();
+    assert_eq!(s.energy_budget(), after);
+}
+
+#[test]
+fn a_cut_down_between_two_columns_cuts_each_row_s_spring_there() {
+    // x = 5 lies between columns i = 9 (x = −10) and i = 10 (x = 10): the structural net's
+    // horizontal spring between them in each of the 20 rows, and no vertical one.
+    let mut s = goal(&["ball.distance=1e6"]);
+    let cut = s
+        .cut_along([5.0, -1000.0, 0.0], [5.0, 1000.0, 0.0])
+        .unwrap();
+    assert_eq!(cut, 20);
+    for j in 0..20 {
+        for i in 0..20 {
+            // Springs off the grid (the last column's, the top row's) are never alive.
+            let h = s.net().families[0].is_alive(i, j);
+            let v = s.net().families[1].is_alive(i, j);
+            assert_eq!(h, i < 19 && i != 9, "horizontal ({i}, {j})");
+            assert_eq!(v, j < 19, "vertical ({i}, {j})");
+        }
+    }
+}

@@ -182,8 +182,10 @@ pub struct RestPoint {
 /// fold over itself and several rest points may land on (x, z). If the iteration from (x, z)
 /// fails there, it is restarted from a 9 × 9 grid of points over the square of half-side
 /// Σ Q_i A_i about (x, z) (where every solution lies, since |h| ≤ Σ Q_i A_i) and the highest
-/// of the rest points found is returned (the sheet seen from above); `converged` says whether
-/// any was found.
+/// of the rest points found is returned (the sheet seen from above; of equally high ones, the
+/// first found, the starts taken row by row from (x − reach, z − reach), z fastest);
+/// `converged` says whether any was found. If none was, the unconverged result of least
+/// residual is returned (again the first of equals, the query's own start first).
 pub fn find_rest_point<S: Surface + ?Sized>(waves: &S, x: f64, z: f64, t: f64) -> RestPoint {
     let amp: f64 = waves.amplitude_sum();
     let tolerance = 1e-11 * (1.0 + x.abs().max(z.abs()) + amp);
@@ -213,13 +215,16 @@ pub fn find_rest_point<S: Surface + ?Sized>(waves: &S, x: f64, z: f64, t: f64) -
             let start = [x + reach * u(a), z + reach * u(b)];
             let r = newton(waves, x, z, t, start, tolerance);
             iterations += r.iterations;
+            // best_height stays −∞ until a start converges, and a converged residual
+            // (≤ tolerance) is below every unconverged one: so the first converged start
+            // replaces an unconverged best, and no unconverged start replaces a converged one.
             if r.converged {
                 let h = waves.displacement(r.rest[0], r.rest[1], t)[1];
-                if !best.converged || h > best_height {
+                if h > best_height {
                     best = r;
                     best_height = h;
                 }
-            } else if !best.converged && r.residual < best.residual {
+            } else if r.residual < best.residual {
                 best = r;
             }
         }
@@ -323,6 +328,10 @@ pub fn surface_height<S: Surface + ?Sized>(waves: &S, x: f64, z: f64, t: f64) ->
     let rest = find_rest_point(waves, x, z, t);
     waves.displacement(rest.rest[0], rest.rest[1], t)[1]
 }
+
+#[cfg(test)]
+#[path = "surface_tests.rs"]
+mod query_tests;
 
 #[cfg(test)]
 mod tests {
