@@ -16,35 +16,27 @@ fn cfg(velocity: [f64; 3], drag: f64, lift: f64) -> WindConfig {
     }
 }
 
-/// A net of `nx × ny` particles spaced [30, 20] in the x–y plane, bent out of it by `bend`
-/// (a different height for every particle), and moving at velocities that differ per particle
-/// when `moving`.
-fn net(nx: usize, ny: usize, bend: f64, moving: bool) -> (Vec3s, Vec3s) {
+/// A net of `nx × ny` particles spaced [30, 20] in the x–y plane, bent out of it (a different
+/// height for every particle), moving at velocities that differ per particle.
+fn bent_moving_net(nx: usize, ny: usize) -> (Vec3s, Vec3s) {
     let n = nx * ny;
     let x = Vec3s::from_axes([
         (0..n).map(|p| 30.0 * (p % nx) as f64).collect(),
         (0..n).map(|p| 20.0 * (p / nx) as f64).collect(),
         (0..n)
-            .map(|p| bend * ((p * 7 % 5) as f64 - 2.0 + 0.3 * (p / nx) as f64))
+            .map(|p| 6.0 * ((p * 7 % 5) as f64 - 2.0 + 0.3 * (p / nx) as f64))
             .collect(),
     ]);
-    let s = if moving { 1.0 } else { 0.0 };
     let v = Vec3s::from_axes([
-        (0..n).map(|p| s * (40.0 - 9.0 * p as f64)).collect(),
-        (0..n).map(|p| s * (5.0 * (p % 3) as f64)).collect(),
-        (0..n)
-            .map(|p| s * (-30.0 + 11.0 * (p % 4) as f64))
-            .collect(),
+        (0..n).map(|p| 40.0 - 9.0 * p as f64).collect(),
+        (0..n).map(|p| 5.0 * (p % 3) as f64).collect(),
+        (0..n).map(|p| -30.0 + 11.0 * (p % 4) as f64).collect(),
     ]);
     (x, v)
 }
 
 fn at3(x: &Vec3s, p: usize) -> [f64; 3] {
     [x[0][p], x[1][p], x[2][p]]
-}
-
-fn zeros(n: usize) -> Vec3s {
-    Vec3s::zeros(n)
 }
 
 fn close(a: f64, b: f64, tol: f64) -> bool {
@@ -84,7 +76,7 @@ fn the_gust_scales_the_air_by_one_plus_a_sine() {
 fn each_particle_takes_a_third_of_each_of_its_triangles() {
     let (nx, ny) = (4, 3);
     let n = nx * ny;
-    let (x, v) = net(nx, ny, 6.0, true);
+    let (x, v) = bent_moving_net(nx, ny);
     let mut w = Wind::new(&cfg([200.0, -50.0, 400.0], 1.2, 0.7), nx, ny, [30.0, 20.0]);
     let air = w.air();
     let mut want = vec![[0.0f64; 3]; n];
@@ -107,10 +99,10 @@ fn each_particle_takes_a_third_of_each_of_its_triangles() {
         }
     }
     assert!(scale > 0.0);
-    let mut f = zeros(n + 1);
+    let mut f = Vec3s::zeros(n + 1);
     assert_eq!(w.add_forces(&x, &v, n, &mut f), 0);
     w.prepare(&x, &v);
-    let mut rows = zeros(n);
+    let mut rows = Vec3s::zeros(n);
     for j in 0..ny {
         let p0 = j * nx;
         let row = Row {
@@ -144,8 +136,8 @@ fn each_particle_takes_a_third_of_each_of_its_triangles() {
     assert!(close(w.power(&v), power, 1e-12 * power.abs()));
     assert!(power != 0.0);
     // Prepared at rest (`None`): the forces of the net standing still, whose power differs.
-    let mut g = zeros(n + 1);
-    w.add_forces(&x, &zeros(n), n, &mut g);
+    let mut g = Vec3s::zeros(n + 1);
+    w.add_forces(&x, &Vec3s::zeros(n), n, &mut g);
     w.prepare_at(&x, None);
     let still: f64 = (0..n)
         .map(|p| (0..3).map(|a| g[a][p] * v[a][p]).sum::<f64>())
@@ -179,7 +171,7 @@ fn normal_force(w: &Wind, x: &Vec3s, s: f64) -> Vec3s {
     let [n, _, _] = tilted_frame();
     let np = x[0].len();
     let v = Vec3s::from_axes(std::array::from_fn(|a| vec![s * n[a]; np]));
-    let mut f = zeros(np + 1);
+    let mut f = Vec3s::zeros(np + 1);
     w.add_forces(x, &v, np, &mut f);
     f
 }
