@@ -24,4 +24,16 @@ for t in 1 2; do
       --set sim.integrator=$i --set sim.substeps=auto --steps 200 --json > "$d/run.json"
   done
 done
+# The f32 sweep (sim.precision = "f32"): the report's net (the flat sweep, the ball's hit,
+# tearing) and the larger one (bands), each on its own and torn by a lower break force.
+for t in 1 2; do
+  for size in 20,20 120,100; do
+    for brk in default 40; do
+      d="$dir/t$t/f32-$size-$brk"; rm -rf "$d"; mkdir -p "$d"
+      extra=(); [ "$brk" = default ] || extra=(--set net.break_force=$brk)
+      RAYON_NUM_THREADS=$t "$bin" run goal --set sim.precision=f32 --set "net.nodes=[$size]" \
+        --set net.layout=structural-shear-bend "${extra[@]}" --steps 600 --json > "$d/run.json"
+    done
+  done
+done
 echo "recorded into $dir"

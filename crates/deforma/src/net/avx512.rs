@@ -1,135 +1,286 @@
-//! The spring loop in explicit AVX-512 (eight f64 lanes; LLVM's tuning for these CPUs keeps
-//! its own vectorised loops at four), for rows with every spring whole and relative damping.
-//! 1/l comes from the 14-bit reciprocal square root refined by two Newton steps (relative
-//! error about 3e-16, measured against sqrt and division), so the loop never waits on the
-//! divider. A row's last `len % 8` springs take one masked pass of the same arithmetic (a
-//! portable tail cost as much as the vectors before it on the report's 20-wide rows); which
-//! springs those are depends on the row alone, so every spring is computed the same way
-//! whatever the band cut. (One of the workspace's two `unsafe` modules, with `waves::stream`:
-//! vector loads and stores of bounds-checked slices, masked ones touching only the lanes
-//! their mask selects, and intrinsics in a module built only for AVX-512F targets.)
+//! The spring loop in explicit AVX-512, for rows with relative damping: eight f64 lanes or
+//! sixteen f32 lanes a vector (LLVM's tuning for these CPUs keeps its own vectorised loops at
+//! 256 bits). In f64, for rows with every spring whole, 1/l comes from the 14-bit reciprocal
+//! square root refined by two Newton steps (relative error about 3e-16, measured against
+//! sqrt and division), so the loop never waits on the divider. In f32, for any row, 1/l is the
+//! exact square root and division, and a row with broken springs is multiplied by its alive
+//! mask, each operation the portable loop's in the same order ([`super::kernel::spring_row`],
+//! [`super::spring::SpringLaw::force_in`]): the same bits, sixteen springs at a time.
+//!
+//! A row's last `len % lanes` springs take one masked pass of the same arithmetic (a portable
+//! tail cost as much as the vectors before it on the report's 20-wide rows); which springs
+//! those are depends on the row alone, so every spring is computed the same way whatever the
+//! band cut. Each row's arrays are checked once to hold its springs, and the loop then loads
+//! and stores through pointers, without a bounds check a vector (those checks, and the
+//! pointer and length reloads they need, cost a quarter of the step). (One of the workspace's
+//! two `unsafe` modules, with `waves::stream`: vector loads and stores within checked slices,
+//! masked ones touching only the lanes their mask selects, and intrinsics in a module built
+//! only for AVX-512F targets.)
 #![allow(unsafe_code)]
 
 use super::kernel::{Both, Put, SpringRow, Tgt};
+use super::real::Real;
 use std::arch::x86_64::*;
 
-/// Lanes t..t + 8 of `s`.
+/// One 512-bit vector of a float type, and what the spring loop does with it. A mask's low
+/// `LANES` bits select lanes; the loads and stores take a pointer checked by the caller.
+pub(crate) trait Simd: Copy {
+    /// The float type of a lane.
+    type S: Real;
+    /// Lanes a vector.
+    const LANES: usize;
+    /// Every lane.
+    const FULL: u16;
+    /// # Safety
+    /// `p.add(t)` points at `LANES` readable floats.
+    unsafe fn ld(p: *const Self::S, t: usize) -> Self;
+    /// The lanes `m` selects (its low n bits) from `p.add(t)`, the others 0.
+    ///
+    /// # Safety
+    /// `p.add(t)` points at n readable floats.
+    unsafe fn ldm(p: *const Self::S, t: usize, m: u16) -> Self;
+    /// # Safety
+    /// `p.add(t)` points at `LANES` writable floats.
+    unsafe fn st(p: *mut Self::S, t: usize, v: Self);
+    /// Stores the lanes `m` selects (its low n bits).
+    ///
+    /// # Safety
+    /// `p.add(t)` points at n writable floats.
+    unsafe fn stm(p: *mut Self::S, t: usize, m: u16, v: Self);
+    fn splat(x: Self::S) -> Self;
+    fn add(a: Self, b: Self) -> Self;
+    fn sub(a: Self, b: Self) -> Self;
+    fn mul(a: Self, b: Self) -> Self;
+    /// a b + c, rounded once.
+    fn fma(a: Self, b: Self, c: Self) -> Self;
+    /// The lanes of `m` where a > b (false for a NaN).
+    fn gt(m: u16, a: Self, b: Self) -> u16;
+    /// 1/l from l² in the lanes `m` selects, 0 where l² ≤ `tiny` and in the lanes `m` leaves
+    /// out. A NaN l² (a NaN position, whose force is NaN anyway) gives NaN in f64, 0 in f32.
+    fn inv_len(l2: Self, m: u16, tiny: Self) -> Self;
+}
+
+/// Eight f64 lanes. 1/l by the reciprocal square root and two Newton steps.
+#[derive(Clone, Copy)]
+pub(crate) struct F64x8(__m512d);
+
+/// Sixteen f32 lanes. 1/l by the exact square root and division (the portable loop's bits).
+#[derive(Clone, Copy)]
+pub(crate) struct F32x16(__m512);
+
+// SAFETY (every intrinsic below): this module is compiled only when the build targets
+// AVX-512F (the cfg in `net/mod.rs`), so the CPU running it has the instructions; the memory
+// ones are within what each function's contract makes readable or writable (an unaligned
+// access needs no alignment, and a masked one neither reads, writes nor faults on a lane its
+// mask leaves out).
+impl Simd for F64x8 {
+    type S = f64;
+    const LANES: usize = 8;
+    const FULL: u16 = 0xFF;
+    #[inline(always)]
+    unsafe fn ld(p: *const f64, t: usize) -> F64x8 {
+        F64x8(unsafe { _mm512_loadu_pd(p.add(t)) })
+    }
+    #[inline(always)]
+    unsafe fn ldm(p: *const f64, t: usize, m: u16) -> F64x8 {
+        F64x8(unsafe { _mm512_maskz_loadu_pd(m as u8, p.add(t)) })
+    }
+    #[inline(always)]
+    unsafe fn st(p: *mut f64, t: usize, v: F64x8) {
+        unsafe { _mm512_storeu_pd(p.add(t), v.0) }
+    }
+    #[inline(always)]
+    unsafe fn stm(p: *mut f64, t: usize, m: u16, v: F64x8) {
+        unsafe { _mm512_mask_storeu_pd(p.add(t), m as u8, v.0) }
+    }
+    #[inline(always)]
+    fn splat(x: f64) -> F64x8 {
+        F64x8(unsafe { _mm512_set1_pd(x) })
+    }
+    #[inline(always)]
+    fn add(a: F64x8, b: F64x8) -> F64x8 {
+        F64x8(unsafe { _mm512_add_pd(a.0, b.0) })
+    }
+    #[inline(always)]
+    fn sub(a: F64x8, b: F64x8) -> F64x8 {
+        F64x8(unsafe { _mm512_sub_pd(a.0, b.0) })
+    }
+    #[inline(always)]
+    fn mul(a: F64x8, b: F64x8) -> F64x8 {
+        F64x8(unsafe { _mm512_mul_pd(a.0, b.0) })
+    }
+    #[inline(always)]
+    fn fma(a: F64x8, b: F64x8, c: F64x8) -> F64x8 {
+        F64x8(unsafe { _mm512_fmadd_pd(a.0, b.0, c.0) })
+    }
+    #[inline(always)]
+    fn gt(m: u16, a: F64x8, b: F64x8) -> u16 {
+        u16::from(unsafe { _mm512_mask_cmp_pd_mask::<_CMP_GT_OQ>(m as u8, a.0, b.0) })
+    }
+    #[inline(always)]
+    fn inv_len(l2: F64x8, m: u16, tiny: F64x8) -> F64x8 {
+        let whole = Self::gt(m, l2, tiny) as u8;
+        unsafe {
+            let mut y = _mm512_maskz_rsqrt14_pd(whole, l2.0);
+            let hl2 = _mm512_mul_pd(_mm512_set1_pd(0.5), l2.0);
+            for _ in 0..2 {
+                let yy = _mm512_mul_pd(y, y);
+                y = _mm512_mul_pd(y, _mm512_fnmadd_pd(hl2, yy, _mm512_set1_pd(1.5)));
+            }
+            F64x8(y)
+        }
+    }
+}
+
+impl Simd for F32x16 {
+    type S = f32;
+    const LANES: usize = 16;
+    const FULL: u16 = 0xFFFF;
+    #[inline(always)]
+    unsafe fn ld(p: *const f32, t: usize) -> F32x16 {
+        F32x16(unsafe { _mm512_loadu_ps(p.add(t)) })
+    }
+    #[inline(always)]
+    unsafe fn ldm(p: *const f32, t: usize, m: u16) -> F32x16 {
+        F32x16(unsafe { _mm512_maskz_loadu_ps(m, p.add(t)) })
+    }
+    #[inline(always)]
+    unsafe fn st(p: *mut f32, t: usize, v: F32x16) {
+        unsafe { _mm512_storeu_ps(p.add(t), v.0) }
+    }
+    #[inline(always)]
+    unsafe fn stm(p: *mut f32, t: usize, m: u16, v: F32x16) {
+        unsafe { _mm512_mask_storeu_ps(p.add(t), m, v.0) }
+    }
+    #[inline(always)]
+    fn splat(x: f32) -> F32x16 {
+        F32x16(unsafe { _mm512_set1_ps(x) })
+    }
+    #[inline(always)]
+    fn add(a: F32x16, b: F32x16) -> F32x16 {
+        F32x16(unsafe { _mm512_add_ps(a.0, b.0) })
+    }
+    #[inline(always)]
+    fn sub(a: F32x16, b: F32x16) -> F32x16 {
+        F32x16(unsafe { _mm512_sub_ps(a.0, b.0) })
+    }
+    #[inline(always)]
+    fn mul(a: F32x16, b: F32x16) -> F32x16 {
+        F32x16(unsafe { _mm512_mul_ps(a.0, b.0) })
+    }
+    #[inline(always)]
+    fn fma(a: F32x16, b: F32x16, c: F32x16) -> F32x16 {
+        F32x16(unsafe { _mm512_fmadd_ps(a.0, b.0, c.0) })
+    }
+    #[inline(always)]
+    fn gt(m: u16, a: F32x16, b: F32x16) -> u16 {
+        unsafe { _mm512_mask_cmp_ps_mask::<_CMP_GT_OQ>(m, a.0, b.0) }
+    }
+    /// `tiny` is 0 here: l = √l², and 1/l where l > 0, as the portable loop does.
+    #[inline(always)]
+    fn inv_len(l2: F32x16, m: u16, tiny: F32x16) -> F32x16 {
+        unsafe {
+            let l = _mm512_sqrt_ps(l2.0);
+            let pos = Self::gt(m, F32x16(l), tiny);
+            F32x16(_mm512_maskz_div_ps(pos, _mm512_set1_ps(1.0), l))
+        }
+    }
+}
+
+/// Where the forces of springs t..t + `LANES` go.
+pub(crate) trait Wide<V: Simd> {
+    /// Whether every array of the sink holds at least `len` entries.
+    fn holds(&self, len: usize) -> bool;
+    /// The lanes `m` selects (all of them where `m` is [`Simd::FULL`]) of springs t...
+    ///
+    /// # Safety
+    /// t + (bits of `m`) ≤ a `len` that [`Wide::holds`] returned true for.
+    unsafe fn put(&mut self, t: usize, f: [V; 3], m: u16);
+}
+
+/// `v` ± `f` at lanes t.. of `p`: all of them, or the lanes of `m`.
+///
+/// # Safety
+/// As [`Wide::put`]'s, for the array at `p`.
 #[inline(always)]
-fn ld(s: &[f64], t: usize) -> __m512d {
-    let s = &s[t..t + 8];
-    // SAFETY: `s` has exactly 8 elements (the index above checked it), 64 readable bytes;
-    // an unaligned load needs no alignment. This module is compiled only when the build
-    // targets AVX-512F (the cfg above), so the CPU running it has the instruction.
-    unsafe { _mm512_loadu_pd(s.as_ptr()) }
+unsafe fn accumulate<V: Simd>(p: *mut V::S, t: usize, m: u16, f: V, add: bool) {
+    let op = |old: V| if add { V::add(old, f) } else { V::sub(old, f) };
+    // SAFETY: the contract.
+    unsafe {
+        if m == V::FULL {
+            V::st(p, t, op(V::ld(p, t)));
+        } else {
+            V::stm(p, t, m, op(V::ldm(p, t, m)));
+        }
+    }
 }
 
-/// Stores `v` into lanes t..t + 8 of `s`.
+impl<V: Simd> Wide<V> for Both<'_, V::S> {
+    fn holds(&self, len: usize) -> bool {
+        self.0.iter().chain(&self.1).all(|s| s.len() >= len)
+    }
+
+    #[inline(always)]
+    unsafe fn put(&mut self, t: usize, f: [V; 3], m: u16) {
+        for (a, f) in f.into_iter().enumerate() {
+            // SAFETY: the contract, for two distinct `&mut` slices (they do not overlap).
+            unsafe {
+                accumulate(self.0[a].as_mut_ptr(), t, m, f, true);
+                accumulate(self.1[a].as_mut_ptr(), t, m, f, false);
+            }
+        }
+    }
+}
+
+impl<V: Simd> Wide<V> for Tgt<'_, V::S> {
+    fn holds(&self, len: usize) -> bool {
+        self.0.iter().all(|s| s.len() >= len)
+    }
+
+    #[inline(always)]
+    unsafe fn put(&mut self, t: usize, f: [V; 3], m: u16) {
+        for (a, f) in f.into_iter().enumerate() {
+            // SAFETY: the contract.
+            unsafe { accumulate(self.0[a].as_mut_ptr(), t, m, f, false) };
+        }
+    }
+}
+
+impl<V: Simd> Wide<V> for Put<'_, V::S> {
+    fn holds(&self, len: usize) -> bool {
+        self.0.iter().all(|s| s.len() >= len)
+    }
+
+    #[inline(always)]
+    unsafe fn put(&mut self, t: usize, f: [V; 3], m: u16) {
+        for (a, f) in f.into_iter().enumerate() {
+            let p = self.0[a].as_mut_ptr();
+            // SAFETY: the contract.
+            unsafe {
+                if m == V::FULL {
+                    V::st(p, t, f);
+                } else {
+                    V::stm(p, t, m, f);
+                }
+            }
+        }
+    }
+}
+
+/// [`super::spring_row`] for relative damping, `LANES` springs at a time; the row's last
+/// `len % LANES` springs in one masked pass of the same arithmetic. `MASKED`: multiply by the
+/// alive mask (f32 only: a torn f64 row takes the portable loop).
 #[inline(always)]
-fn st(s: &mut [f64], t: usize, v: __m512d) {
-    let s = &mut s[t..t + 8];
-    // SAFETY: as in `ld`, with 64 writable bytes.
-    unsafe { _mm512_storeu_pd(s.as_mut_ptr(), v) }
-}
-
-/// Lanes t..t + n of `s`, n the number of bits of `m` (its low bits: a row's last springs),
-/// the others 0.
-#[inline(always)]
-fn ldm(s: &[f64], t: usize, m: __mmask8) -> __m512d {
-    let s = &s[t..t + m.count_ones() as usize];
-    // SAFETY: `m` selects lanes 0..n, and `s` has those n elements; an AVX-512 masked load
-    // neither reads nor faults on a lane its mask leaves out. AVX-512F as in `ld`.
-    unsafe { _mm512_maskz_loadu_pd(m, s.as_ptr()) }
-}
-
-/// Stores the lanes of `v` that `m` selects (its low n bits) into s[t..t + n].
-#[inline(always)]
-fn stm(s: &mut [f64], t: usize, m: __mmask8, v: __m512d) {
-    let s = &mut s[t..t + m.count_ones() as usize];
-    // SAFETY: as in `ldm`, with the n selected lanes writable; the others are not written.
-    unsafe { _mm512_mask_storeu_pd(s.as_mut_ptr(), m, v) }
-}
-
-/// Where the forces of springs t..t + 8 go.
-pub(crate) trait Wide {
-    fn put8(&mut self, t: usize, f: [__m512d; 3]);
-    /// The lanes `m` selects (its low bits) of springs t.. only.
-    fn put_masked(&mut self, t: usize, f: [__m512d; 3], m: __mmask8);
-}
-
-impl Wide for Both<'_> {
-    #[inline(always)]
-    fn put8(&mut self, t: usize, f: [__m512d; 3]) {
-        for (a, f) in f.into_iter().enumerate() {
-            // SAFETY (the intrinsics): this module is built only for AVX-512F targets.
-            let (s, d) = unsafe {
-                (
-                    _mm512_add_pd(ld(self.0[a], t), f),
-                    _mm512_sub_pd(ld(self.1[a], t), f),
-                )
-            };
-            st(self.0[a], t, s);
-            st(self.1[a], t, d);
-        }
-    }
-
-    #[inline(always)]
-    fn put_masked(&mut self, t: usize, f: [__m512d; 3], m: __mmask8) {
-        for (a, f) in f.into_iter().enumerate() {
-            // SAFETY (the intrinsics): this module is built only for AVX-512F targets.
-            let (s, d) = unsafe {
-                (
-                    _mm512_add_pd(ldm(self.0[a], t, m), f),
-                    _mm512_sub_pd(ldm(self.1[a], t, m), f),
-                )
-            };
-            stm(self.0[a], t, m, s);
-            stm(self.1[a], t, m, d);
-        }
-    }
-}
-
-impl Wide for Tgt<'_> {
-    #[inline(always)]
-    fn put8(&mut self, t: usize, f: [__m512d; 3]) {
-        for (a, f) in f.into_iter().enumerate() {
-            // SAFETY: as for `Both`.
-            let d = unsafe { _mm512_sub_pd(ld(self.0[a], t), f) };
-            st(self.0[a], t, d);
-        }
-    }
-
-    #[inline(always)]
-    fn put_masked(&mut self, t: usize, f: [__m512d; 3], m: __mmask8) {
-        for (a, f) in f.into_iter().enumerate() {
-            // SAFETY: as for `Both`.
-            let d = unsafe { _mm512_sub_pd(ldm(self.0[a], t, m), f) };
-            stm(self.0[a], t, m, d);
-        }
-    }
-}
-
-impl Wide for Put<'_> {
-    #[inline(always)]
-    fn put8(&mut self, t: usize, f: [__m512d; 3]) {
-        for (a, f) in f.into_iter().enumerate() {
-            st(self.0[a], t, f);
-        }
-    }
-
-    #[inline(always)]
-    fn put_masked(&mut self, t: usize, f: [__m512d; 3], m: __mmask8) {
-        for (a, f) in f.into_iter().enumerate() {
-            stm(self.0[a], t, m, f);
-        }
-    }
-}
-
-/// [`super::spring_row`] for whole springs and relative damping, eight at a time; the row's
-/// last `len % 8` springs in one masked pass of the same arithmetic.
-#[inline(always)]
-pub(crate) fn springs<S: Wide>(a: &SpringRow, mut sink: S) -> bool {
-    // SAFETY: this module is built only for AVX-512F targets, which `lanes` requires.
-    unsafe { lanes::<S, false>(a, &mut sink, a.mask.len()) }
+pub(crate) fn springs<V: Simd, S: Wide<V>, const MASKED: bool>(
+    a: &SpringRow<V::S>,
+    mut sink: S,
+) -> bool {
+    let len = a.mask.len();
+    let ins = Inputs::of(a, len);
+    assert!(sink.holds(len), "a sink shorter than its row of springs");
+    // SAFETY: every input array and every sink array holds `len` entries (checked above);
+    // this module is built only for AVX-512F targets, which `lanes` requires.
+    unsafe { lanes::<V, S, false, MASKED>(a, &ins, &mut sink, len) }
 }
 
 /// [`springs`] over the flat sweep's row of a whole family (`net/flat.rs`), whose mask is 0 at
@@ -137,62 +288,164 @@ pub(crate) fn springs<S: Wide>(a: &SpringRow, mut sink: S) -> bool {
 /// any other (the caller clears them), but only the springs the mask keeps can report a tension
 /// over the limit (a wrap-around pair spans the net's width).
 #[inline(always)]
-pub(crate) fn springs_in_mask(a: &SpringRow, mut sink: Put) -> bool {
+pub(crate) fn springs_in_mask<V: Simd, const MASKED: bool>(
+    a: &SpringRow<V::S>,
+    mut sink: Put<V::S>,
+) -> bool {
+    let len = a.mask.len();
+    let ins = Inputs::of(a, len);
+    assert!(
+        Wide::<V>::holds(&sink, len),
+        "a sink shorter than its row of springs"
+    );
     // SAFETY: as in `springs`.
-    unsafe { lanes::<Put, true>(a, &mut sink, a.mask.len()) }
+    unsafe { lanes::<V, Put<V::S>, true, MASKED>(a, &ins, &mut sink, len) }
 }
 
-/// Springs 0..len of the row: whole vectors of 8, then the last ones masked. `IN_MASK`: a
-/// tension over the limit counts only where the row's mask is positive.
-#[target_feature(enable = "avx512f")]
-fn lanes<S: Wide, const IN_MASK: bool>(a: &SpringRow, sink: &mut S, len: usize) -> bool {
-    let (k, kd, rest) = (a.law.stiffness, a.law.damping, a.rest);
-    let lim2 = a.tension_limit2();
-    let (vk, vkd, vnkr) = (
-        _mm512_set1_pd(k),
-        _mm512_set1_pd(kd),
-        _mm512_set1_pd(-k * rest),
-    );
-    let (half, three_halves) = (_mm512_set1_pd(0.5), _mm512_set1_pd(1.5));
-    let (vlim2, tiny) = (_mm512_set1_pd(lim2), _mm512_set1_pd(1e-300));
-    let mut over: u8 = 0;
-    let mut t = 0;
-    while t < len {
-        // All eight lanes, or the row's last len − t.
-        let left = len - t;
-        let m: __mmask8 = if left >= 8 { 0xFF } else { (1u8 << left) - 1 };
-        let load = |s: &[f64]| if m == 0xFF { ld(s, t) } else { ldm(s, t, m) };
-        let d: [__m512d; 3] = std::array::from_fn(|c| _mm512_sub_pd(load(a.xq[c]), load(a.xp[c])));
-        let l2 = _mm512_fmadd_pd(
-            d[0],
-            d[0],
-            _mm512_fmadd_pd(d[1], d[1], _mm512_mul_pd(d[2], d[2])),
+/// A row's input arrays as pointers, each checked once to hold the row's springs.
+struct Inputs<R> {
+    xp: [*const R; 3],
+    xq: [*const R; 3],
+    vp: [*const R; 3],
+    vq: [*const R; 3],
+    mask: *const R,
+}
+
+impl<R> Inputs<R> {
+    /// The pointers of `a`'s arrays; panics unless each holds `len` entries.
+    fn of(a: &SpringRow<R>, len: usize) -> Inputs<R> {
+        let all = a.xp.iter().chain(&a.xq).chain(&a.vp).chain(&a.vq);
+        assert!(
+            all.chain([&a.mask]).all(|s| s.len() >= len),
+            "an input array shorter than its row of springs"
         );
-        let counted = if IN_MASK {
-            _mm512_mask_cmp_pd_mask::<_CMP_GT_OQ>(m, load(a.mask), _mm512_setzero_pd())
+        let p = |s: [&[R]; 3]| s.map(<[R]>::as_ptr);
+        Inputs {
+            xp: p(a.xp),
+            xq: p(a.xq),
+            vp: p(a.vp),
+            vq: p(a.vq),
+            mask: a.mask.as_ptr(),
+        }
+    }
+}
+
+/// The row's constants, in lanes.
+#[derive(Clone, Copy)]
+struct Consts<V> {
+    k: V,
+    kd: V,
+    neg_k_rest: V,
+    lim2: V,
+    tiny: V,
+}
+
+/// The forces of springs t..t + `LANES` (the lanes `m` selects; the others 0) and the lanes
+/// whose tension may exceed the limit. `IN_MASK`: a lane counts only where the row's mask is
+/// positive; `MASKED`: the elastic and damping coefficients multiplied by the mask.
+///
+/// # Safety
+/// Lanes t..t + (bits of `m`) of every input array are readable (`Inputs::of` checked the
+/// arrays hold `len` entries; the caller, that t + bits ≤ `len`).
+#[inline(always)]
+unsafe fn forces<V: Simd, const IN_MASK: bool, const MASKED: bool>(
+    p: &Inputs<V::S>,
+    t: usize,
+    m: u16,
+    c: &Consts<V>,
+) -> ([V; 3], u16) {
+    // SAFETY: the contract.
+    let load = |s: *const V::S| unsafe {
+        if m == V::FULL {
+            V::ld(s, t)
         } else {
-            m
+            V::ldm(s, t, m)
+        }
+    };
+    let dx = |i: usize| V::sub(load(p.xq[i]), load(p.xp[i]));
+    let d = [dx(0), dx(1), dx(2)];
+    let l2 = V::fma(d[0], d[0], V::fma(d[1], d[1], V::mul(d[2], d[2])));
+    let mask = if IN_MASK || MASKED {
+        load(p.mask)
+    } else {
+        V::splat(V::S::ONE)
+    };
+    let zero = V::splat(V::S::ZERO);
+    let counted = if IN_MASK || MASKED {
+        V::gt(m, mask, zero)
+    } else {
+        m
+    };
+    let over = V::gt(counted, l2, c.lim2);
+    let y = V::inv_len(l2, m, c.tiny);
+    // k (l − L) / l = k − k L / l
+    let mut e = V::fma(c.neg_k_rest, y, c.k);
+    let mut kd = c.kd;
+    if MASKED {
+        e = V::mul(e, mask);
+        kd = V::mul(kd, mask);
+    }
+    let fi = |i: usize| {
+        let dv = V::sub(load(p.vq[i]), load(p.vp[i]));
+        V::fma(e, d[i], V::mul(kd, dv))
+    };
+    ([fi(0), fi(1), fi(2)], over)
+}
+
+/// Springs 0..len of the row: whole vectors, two at a time (two independent chains for the
+/// core to overlap: one vector's chain, from the loads through 1/l to the force, is far
+/// longer than its throughput), then the last ones masked. `IN_MASK`: a tension over the
+/// limit counts only where the row's mask is positive; `MASKED`: see [`forces`].
+///
+/// # Safety
+/// Every array of `p` and of `sink` holds at least `len` entries.
+#[target_feature(enable = "avx512f")]
+unsafe fn lanes<V: Simd, S: Wide<V>, const IN_MASK: bool, const MASKED: bool>(
+    a: &SpringRow<V::S>,
+    p: &Inputs<V::S>,
+    sink: &mut S,
+    len: usize,
+) -> bool {
+    let of = <V::S as Real>::of;
+    let (k, kd, rest) = (of(a.law.stiffness), of(a.law.damping), of(a.rest));
+    let c = Consts {
+        k: V::splat(k),
+        kd: V::splat(kd),
+        neg_k_rest: V::splat(-(k * rest)),
+        lim2: V::splat(<V::S as Real>::tear_bound(a.tension_limit2())),
+        tiny: V::splat(if V::LANES == 8 { of(1e-300) } else { of(0.0) }),
+    };
+    let n = V::LANES;
+    let mut over = 0u16;
+    let mut t = 0;
+    // SAFETY (each block below): t + 2n ≤ len, t + n ≤ len, or t + (bits of m) = len, and
+    // every array holds `len` entries (the contract).
+    while t + 2 * n <= len {
+        let (f0, o0) = unsafe { forces::<V, IN_MASK, MASKED>(p, t, V::FULL, &c) };
+        let (f1, o1) = unsafe { forces::<V, IN_MASK, MASKED>(p, t + n, V::FULL, &c) };
+        over |= o0 | o1;
+        unsafe {
+            sink.put(t, f0, V::FULL);
+            sink.put(t + n, f1, V::FULL);
+        }
+        t += 2 * n;
+    }
+    while t < len {
+        // All lanes, or the row's last len − t.
+        let left = len - t;
+        let m = if left >= n {
+            V::FULL
+        } else {
+            (1u16 << left) - 1
         };
-        over |= _mm512_mask_cmp_pd_mask::<_CMP_GT_OQ>(counted, l2, vlim2);
-        // 1/l, 0 where l² ≤ 1e-300 (coincident ends: no direction, no elastic force).
-        let whole = _mm512_mask_cmp_pd_mask::<_CMP_GT_OQ>(m, l2, tiny);
-        let mut y = _mm512_maskz_rsqrt14_pd(whole, l2);
-        let hl2 = _mm512_mul_pd(half, l2);
-        for _ in 0..2 {
-            y = _mm512_mul_pd(y, _mm512_fnmadd_pd(hl2, _mm512_mul_pd(y, y), three_halves));
-        }
-        // k (l − L) / l = k − k L / l
-        let e = _mm512_fmadd_pd(vnkr, y, vk);
-        let f: [__m512d; 3] = std::array::from_fn(|c| {
-            let dv = _mm512_sub_pd(load(a.vq[c]), load(a.vp[c]));
-            _mm512_fmadd_pd(e, d[c], _mm512_mul_pd(vkd, dv))
-        });
-        if m == 0xFF {
-            sink.put8(t, f);
-        } else {
-            sink.put_masked(t, f, m);
-        }
-        t += 8;
+        let (f, o) = unsafe { forces::<V, IN_MASK, MASKED>(p, t, m, &c) };
+        over |= o;
+        unsafe { sink.put(t, f, m) };
+        t += n;
     }
     over != 0
 }
+
+#[cfg(test)]
+#[path = "avx512_tests.rs"]
+mod tests;

@@ -39,7 +39,7 @@ impl Lanes for f64 {
     fn put(a: &SpringRow, intact: bool, axial: bool, sink: Put) -> bool {
         match (intact, axial) {
             #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
-            (true, false) => super::avx512::springs_in_mask(a, sink),
+            (true, false) => super::avx512::springs_in_mask::<F64x8, false>(a, sink),
             _ => masked(a, axial, sink),
         }
     }
@@ -51,14 +51,18 @@ impl Lanes for f64 {
 impl Lanes for f32 {
     #[inline(always)]
     fn both(a: &SpringRow<f32>, intact: bool, axial: bool, sink: Both<f32>) -> bool {
-        portable(a, intact, axial, sink)
+        narrow(a, intact, axial, sink)
     }
     #[inline(always)]
     fn tgt(a: &SpringRow<f32>, intact: bool, axial: bool, sink: Tgt<f32>) -> bool {
-        portable(a, intact, axial, sink)
+        narrow(a, intact, axial, sink)
     }
     #[inline(always)]
     fn put(a: &SpringRow<f32>, _intact: bool, axial: bool, sink: Put<f32>) -> bool {
+        #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+        if !axial {
+            return super::avx512::springs_in_mask::<F32x16, true>(a, sink);
+        }
         masked(a, axial, sink)
     }
     fn rows_differ(_axial: bool) -> bool {
@@ -66,24 +70,49 @@ impl Lanes for f32 {
     }
 }
 
-/// Where the forces of springs t..t + 8 go, eight lanes at a time (AVX-512 builds).
+/// The AVX-512 loop's vectors and sinks (AVX-512 builds).
 #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
-use super::avx512::Wide;
+use super::avx512::{F32x16, F64x8, Wide};
 /// Nothing to add without AVX-512.
 #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
-trait Wide {}
+trait Wide<V> {}
 #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
-impl<T> Wide for T {}
+impl<T, V> Wide<V> for T {}
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+struct F64x8;
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+struct F32x16;
 
 /// The f64 dispatch: whole rows with relative damping to the AVX-512 loop where the build has
 /// AVX-512F, the rest to the portable loop.
 #[inline(always)]
-fn wide<S: Sink + Wide>(a: &SpringRow, intact: bool, axial: bool, sink: S) -> bool {
+fn wide<S: Sink + Wide<F64x8>>(a: &SpringRow, intact: bool, axial: bool, sink: S) -> bool {
     match (intact, axial) {
         #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
-        (true, false) => super::avx512::springs(a, sink),
+        (true, false) => super::avx512::springs::<F64x8, S, false>(a, sink),
         _ => portable(a, intact, axial, sink),
     }
+}
+
+/// The f32 dispatch: rows with relative damping, whole or torn, to the AVX-512 loop where the
+/// build has AVX-512F (exact square root and division, the mask multiplied as the portable
+/// loop does: its bits), the rest to the portable loop.
+#[inline(always)]
+fn narrow<S: Sink<f32> + Wide<F32x16>>(
+    a: &SpringRow<f32>,
+    intact: bool,
+    axial: bool,
+    sink: S,
+) -> bool {
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+    if !axial {
+        return if intact {
+            super::avx512::springs::<F32x16, S, false>(a, sink)
+        } else {
+            super::avx512::springs::<F32x16, S, true>(a, sink)
+        };
+    }
+    portable(a, intact, axial, sink)
 }
 
 /// Dispatches to the monomorphised portable loop.
