@@ -446,6 +446,33 @@ unsafe fn lanes<V: Simd, S: Wide<V>, const IN_MASK: bool, const MASKED: bool>(
     over != 0
 }
 
+/// `dst[i] = src[i]` widened to f64, the 64-byte lines of `dst` that it covers whole written
+/// with non-temporal stores (no read of the line first), then a store fence.
+pub(crate) fn widen_streaming(dst: &mut [f64], src: &[f32]) {
+    let n = dst.len().min(src.len());
+    let (dst, src) = (&mut dst[..n], &src[..n]);
+    let head = dst.as_ptr().align_offset(64).min(n);
+    for (d, &s) in dst[..head].iter_mut().zip(&src[..head]) {
+        *d = f64::from(s);
+    }
+    let mut t = head;
+    while t + 8 <= n {
+        // SAFETY: t + 8 ≤ n, so 8 floats are readable at src[t..] and 8 f64s writable at
+        // dst[t..], which is 64-byte aligned (head aligned it, and t − head is a multiple of
+        // 8); AVX-512F as in the module.
+        unsafe {
+            let w = _mm512_cvtps_pd(_mm256_loadu_ps(src.as_ptr().add(t)));
+            _mm512_stream_pd(dst.as_mut_ptr().add(t), w);
+        }
+        t += 8;
+    }
+    for (d, &s) in dst[t..].iter_mut().zip(&src[t..]) {
+        *d = f64::from(s);
+    }
+    // SAFETY: a fence has no operands; SSE, which every x86-64 has.
+    unsafe { _mm_sfence() };
+}
+
 #[cfg(test)]
 #[path = "avx512_tests.rs"]
 mod tests;

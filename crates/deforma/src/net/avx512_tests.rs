@@ -365,3 +365,24 @@ fn coincident_or_tiny_or_masked_out_lanes_get_no_inverse_length() {
     }
     assert_eq!(y[15], 0.0, "a lane the mask leaves out");
 }
+
+#[test]
+fn the_streamed_write_back_is_the_exact_widening_and_touches_nothing_else() {
+    // Every start within a cache line and lengths around whole lines: the head before the
+    // first aligned line, the streamed lines and the tail.
+    let mut rng = Lcg(13);
+    let src: Vec<f32> = (0..200).map(|_| (1e3 * rng.next()) as f32).collect();
+    for start in 0..8 {
+        for n in [0, 1, 7, 8, 9, 15, 16, 17, 31, 64, 100, 150] {
+            let mut dst = vec![f64::NAN; 200];
+            widen_streaming(&mut dst[start..start + n], &src[..n]);
+            for (i, d) in dst.iter().enumerate() {
+                if (start..start + n).contains(&i) {
+                    assert_eq!(*d, f64::from(src[i - start]), "start {start} n {n} at {i}");
+                } else {
+                    assert!(d.is_nan(), "start {start} n {n}: {i} written");
+                }
+            }
+        }
+    }
+}

@@ -312,6 +312,7 @@ impl Net {
             terms.acceleration().map(R::of),
             R::of(dt),
             back,
+            false,
         );
         let mut finite = true;
         for (r, sum) in row_sums.iter_mut().enumerate() {

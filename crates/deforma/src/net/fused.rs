@@ -50,6 +50,8 @@ struct Band<R> {
     contacts: usize,
     over: Vec<(usize, usize)>,
     bad: bool,
+    /// Whether the write-back streams past the caches ([`streams_back`]).
+    stream: bool,
 }
 
 /// Scratch of the fused step in the float type `R` (`sim.precision`), kept between steps so a
@@ -107,6 +109,7 @@ impl<R: Real> FusedScratch<R> {
                 contacts: 0,
                 over: Vec::new(),
                 bad: false,
+                stream: false,
                 buf: RowBuf::default(),
             })
             .collect();
@@ -130,6 +133,20 @@ fn band_rows_for(nx: usize, ny: usize, threads: usize) -> usize {
     } else {
         ny
     }
+}
+
+/// The fewest particles for which the f32 sweep's write-back into the f64 state streams past
+/// the caches: 2¹⁸, an f64 state of 12.6 MB, which with the f32 copy and the bands' rows no
+/// longer stays in a 32 MB L3 from one step to the next. Measured (`deforma bench --set
+/// sim.precision=f32`, same-minute A/B on a 2-core AMD EPYC, Zen 5): at 1000 × 1000 streaming
+/// is faster (the f64 state is written and never read by the step, so reading each line before
+/// writing it is wasted traffic); at 100 × 100 and 316 × 316, where the state stays in cache,
+/// slower.
+const STREAM_BACK: usize = 1 << 18;
+
+/// Whether the write-back of a net of `n` particles streams (see [`STREAM_BACK`]).
+fn streams_back(n: usize) -> bool {
+    n >= STREAM_BACK
 }
 
 impl Net {
@@ -242,6 +259,10 @@ impl Net {
             );
         }
         scratch.fit(nx, ny, rayon::current_num_threads());
+        let stream = back.is_some() && streams_back(n);
+        for band in &mut scratch.bands {
+            band.stream = stream;
+        }
         let band_rows = scratch.band_rows;
         let ups = std::mem::take(&mut scratch.ups);
         let chunk = band_rows * nx;
@@ -575,6 +596,7 @@ impl Net {
             gravity,
             dt,
             back,
+            band.stream,
         );
         band.bad |= !(v2.is_finite() && sx0.is_finite() && sx1.is_finite() && sx2.is_finite());
         *sum = [

@@ -328,9 +328,21 @@ fn the_pre_check_flags_only_springs_near_the_limit_in_either_precision() {
 #[test]
 fn the_parallel_banded_sweep_writes_the_f32_state_back_exactly() {
     // 130 × 70: past the flat sweep's size and the parallel threshold, so the bands run on
-    // the pool, each writing its own rows back.
-    let (net, x, v, w, contact) = setup_nodes(DampingMode::Relative, [130, 70]);
+    // the pool, each writing its own rows back; 520 × 510, past the size whose write-back
+    // streams past the caches.
+    for nodes in [[130, 70], [520, 510]] {
+        writes_back_exactly(nodes);
+    }
+}
+
+fn writes_back_exactly(nodes: [u32; 2]) {
+    let (net, x, v, w, contact) = setup_nodes(DampingMode::Relative, nodes);
     assert!(parallel(net.len()));
+    assert_eq!(
+        super::streams_back(net.len()),
+        nodes[0] > 500,
+        "the sizes either side of the streaming threshold"
+    );
     let n = net.len();
     let w32: Vec<f32> = w.iter().map(|&m| m as f32).collect();
     let terms = terms(&contact);

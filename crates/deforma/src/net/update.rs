@@ -11,7 +11,7 @@ use super::real::Real;
 pub(super) type WriteBack<'a> = Option<[&'a mut [f64]; 6]>;
 
 /// Gravity and the symplectic-Euler update of one row in place (see [`update`]), and the row's
-/// sums ([`row_sums`]) while it is in cache.
+/// sums ([`row_sums`]) while it is in cache. `stream`: see [`update`].
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(super) fn update_row<R: Real>(
@@ -23,6 +23,7 @@ pub(super) fn update_row<R: Real>(
     gravity: [R; 3],
     dt: R,
     back: WriteBack,
+    stream: bool,
 ) -> [f64; 4] {
     let [x0, x1, x2] = x;
     let [v0, v1, v2] = v;
@@ -35,6 +36,7 @@ pub(super) fn update_row<R: Real>(
         gravity,
         dt,
         back,
+        stream,
     );
     row_sums([x0, x1, x2], [v0, v1, v2])
 }
@@ -42,7 +44,9 @@ pub(super) fn update_row<R: Real>(
 /// Gravity and the symplectic-Euler update of particles in place: v ← v + dt ((f + h) w + g)
 /// (g only where w > 0), x ← x + dt v; `h` (the far ends' forces of in-row springs) is zeroed
 /// for the next step. Each particle on its own: any span of particles gives the same bits.
-/// With `back`, the new x and v are also written there in f64 (exactly).
+/// With `back`, the new x and v are also written there in f64 (exactly); `stream`: with
+/// stores that do not read the lines first nor keep them in cache ([`Real::widen_into`]: for
+/// a state larger than the caches, which no one reads before the next step writes it again).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub(super) fn update<R: Real>(
@@ -54,6 +58,7 @@ pub(super) fn update<R: Real>(
     gravity: [R; 3],
     dt: R,
     mut back: WriteBack,
+    stream: bool,
 ) {
     let n = w.len();
     for (a, ((h, xs), vs)) in h.into_iter().zip(x).zip(v).enumerate() {
@@ -71,12 +76,8 @@ pub(super) fn update<R: Real>(
         }
         if let Some(back) = &mut back {
             let (bx, bv) = back.split_at_mut(3);
-            for (d, &s) in bx[a][..n].iter_mut().zip(xs.iter()) {
-                *d = s.wide();
-            }
-            for (d, &s) in bv[a][..n].iter_mut().zip(vs.iter()) {
-                *d = s.wide();
-            }
+            R::widen_into(&mut bx[a][..n], xs, stream);
+            R::widen_into(&mut bv[a][..n], vs, stream);
         }
     }
 }
