@@ -386,3 +386,58 @@ fn the_streamed_write_back_is_the_exact_widening_and_touches_nothing_else() {
         }
     }
 }
+
+/// The loop over a 20-spring row with one array `short` (sink arrays 0..6, then the inputs'
+/// x and v at 6 and 7) one entry too short: it must refuse, not read or write past it.
+fn with_one_short(kind: Kind, short: usize) {
+    let mut rng = Lcg(17);
+    let n = 20;
+    let mut r = row::<f64>(&mut rng, n, false);
+    if short == 6 {
+        r.x[4].pop();
+    } else if short == 7 {
+        r.v[2].pop();
+    }
+    let a = args(&r);
+    let mut out = prefilled::<f64>(&mut rng, n);
+    if short < 6 {
+        out[short].pop();
+    }
+    with_sink(kind, &mut out, &mut |s| vector::<F64x8>(&a, false, s));
+}
+
+#[test]
+#[should_panic(expected = "a sink shorter than its row of springs")]
+fn a_short_source_row_of_both_is_refused() {
+    with_one_short(Kind::Both, 1);
+}
+
+#[test]
+#[should_panic(expected = "a sink shorter than its row of springs")]
+fn a_short_far_row_of_both_is_refused() {
+    with_one_short(Kind::Both, 5);
+}
+
+#[test]
+#[should_panic(expected = "a sink shorter than its row of springs")]
+fn a_short_far_row_alone_is_refused() {
+    with_one_short(Kind::Tgt, 4);
+}
+
+#[test]
+#[should_panic(expected = "a sink shorter than its row of springs")]
+fn a_short_stored_row_is_refused() {
+    with_one_short(Kind::Put, 2);
+}
+
+#[test]
+#[should_panic(expected = "an input array shorter than its row of springs")]
+fn a_short_position_row_is_refused() {
+    with_one_short(Kind::Both, 6);
+}
+
+#[test]
+#[should_panic(expected = "an input array shorter than its row of springs")]
+fn a_short_velocity_row_is_refused() {
+    with_one_short(Kind::Put, 7);
+}

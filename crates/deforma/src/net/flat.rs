@@ -9,7 +9,8 @@
 //!    buffer of the family's own. The loop is the one the banded sweep gives the family's rows
 //!    ([`Lanes::put`]), over one row n − o long: with AVX-512 in f64 and relative damping, the
 //!    AVX-512 loop for a family with no broken spring (each spring computed alike wherever it
-//!    falls in the vectors); else the portable loop, masked. The mask is 1 for a whole spring
+//!    falls in the vectors); in f32 and relative damping, the f32 AVX-512 loop, masked (the
+//!    portable loop's bits); else the portable loop, masked. The mask is 1 for a whole spring
 //!    and 0 for a broken one or where t's column has no far end (i + di off the grid: the flat
 //!    loop's wrap-around), and only where it is 1 can a spring report a tension over the limit;
 //!    the wrap-around pairs' forces are then set to +0 (so a NaN or an infinity in the state

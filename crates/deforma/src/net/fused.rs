@@ -144,9 +144,10 @@ fn band_rows_for(nx: usize, ny: usize, threads: usize) -> usize {
 /// slower.
 const STREAM_BACK: usize = 1 << 18;
 
-/// Whether the write-back of a net of `n` particles streams (see [`STREAM_BACK`]).
-fn streams_back(n: usize) -> bool {
-    n >= STREAM_BACK
+/// Whether the write-back of a net of `n` particles, if it has one (`back`), streams (see
+/// [`STREAM_BACK`]).
+fn streams_back(back: bool, n: usize) -> bool {
+    back && n >= STREAM_BACK
 }
 
 impl Net {
@@ -259,7 +260,7 @@ impl Net {
             );
         }
         scratch.fit(nx, ny, rayon::current_num_threads());
-        let stream = back.is_some() && streams_back(n);
+        let stream = streams_back(back.is_some(), n);
         for band in &mut scratch.bands {
             band.stream = stream;
         }

@@ -1,15 +1,16 @@
-//! The row loop each sweep calls, per float type ([`Lanes`]): the AVX-512 loop (`avx512.rs`)
-//! for f64 rows with every spring whole and relative damping where the build has AVX-512F, the
-//! portable loop ([`spring_row`], `kernel.rs`) for every other row and for f32. The banded sweep
+//! The row loop each sweep calls, per float type ([`Lanes`]): where the build has AVX-512F, the
+//! AVX-512 loop (`avx512.rs`) for f64 rows with every spring whole and relative damping and for
+//! every f32 row with relative damping (whole or torn: in f32 it has the portable loop's bits);
+//! the portable loop ([`spring_row`], `kernel.rs`) for every other row. The banded sweep
 //! (`fused.rs`) and the flat one (`flat.rs`) both dispatch through it, so a spring takes the
 //! same loop, and has the same bits, in either.
 
 use super::kernel::{spring_row, Both, Put, Sink, SpringRow, Tgt};
 use super::real::Real;
 
-/// The row loop for each sink in one precision: rows with every spring whole and relative
-/// damping (the common case) take the AVX-512 loop in f64 where the build has AVX-512F; every
-/// other row, and f32 everywhere, the portable loop ([`spring_row`], which the compiler
+/// The row loop for each sink in one precision: where the build has AVX-512F, rows with
+/// relative damping take the AVX-512 loop (in f64 only those with every spring whole, the
+/// common case); every other row the portable loop ([`spring_row`], which the compiler
 /// vectorises to the build's width).
 pub(super) trait Lanes: Real {
     /// Forces on both ends.

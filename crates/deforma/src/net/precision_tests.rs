@@ -336,10 +336,14 @@ fn the_parallel_banded_sweep_writes_the_f32_state_back_exactly() {
 }
 
 fn writes_back_exactly(nodes: [u32; 2]) {
+    assert!(
+        !super::streams_back(false, 1 << 20),
+        "no write-back, nothing to stream"
+    );
     let (net, x, v, w, contact) = setup_nodes(DampingMode::Relative, nodes);
     assert!(parallel(net.len()));
     assert_eq!(
-        super::streams_back(net.len()),
+        super::streams_back(true, net.len()),
         nodes[0] > 500,
         "the sizes either side of the streaming threshold"
     );
