@@ -535,7 +535,7 @@ impl Net {
 
     /// The force list's terms, gravity and the symplectic-Euler update of row r, in place.
     #[allow(clippy::too_many_arguments)]
-    fn integrate_row<R: Real, T: ForceTerm>(
+    fn integrate_row<R: Lanes, T: ForceTerm>(
         &self,
         band: &mut Band<R>,
         sum: &mut [f64; 7],

@@ -25,6 +25,11 @@ pub(super) trait Lanes: Real {
     /// torn rows, with this damping mode), so the flat sweep must call the loop row by row
     /// for a torn family to give the same bits.
     fn rows_differ(axial: bool) -> bool;
+    /// `dst[i] = src[i].wide()` (the f32 sweep's write-back into the f64 state); `stream`:
+    /// where the build has AVX-512F, the whole cache lines of `dst` by non-temporal stores (no
+    /// read of the line first: a third less memory traffic for a state larger than the
+    /// caches, which the step never reads).
+    fn widen_into(dst: &mut [f64], src: &[Self], stream: bool);
 }
 
 impl Lanes for f64 {
@@ -47,6 +52,10 @@ impl Lanes for f64 {
     fn rows_differ(axial: bool) -> bool {
         cfg!(all(target_arch = "x86_64", target_feature = "avx512f")) && !axial
     }
+    /// Never called: no f64 sweep writes back (its state is the f64 one).
+    fn widen_into(dst: &mut [f64], src: &[f64], _stream: bool) {
+        dst.copy_from_slice(src);
+    }
 }
 
 impl Lanes for f32 {
@@ -68,6 +77,19 @@ impl Lanes for f32 {
     }
     fn rows_differ(_axial: bool) -> bool {
         false
+    }
+    #[inline(always)]
+    fn widen_into(dst: &mut [f64], src: &[f32], stream: bool) {
+        #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+        if stream {
+            return super::avx512::widen_streaming(dst, src);
+        }
+        // Without AVX-512 every write-back takes the plain stores.
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+        let _ = stream;
+        for (d, &s) in dst.iter_mut().zip(src) {
+            *d = f64::from(s);
+        }
     }
 }
 

@@ -48,14 +48,6 @@ pub trait Real:
     /// error of at most a few units of 6e-8 in l², and at most `f32::MAX` where `lim2` is finite
     /// (an l² past f32's range is then infinite, and flagged).
     fn tear_bound(lim2: f64) -> Self;
-    /// `dst[i] = src[i].wide()` (the f32 sweep's write-back); `stream`: where the build has
-    /// AVX-512F, the f32 write-back's whole cache lines by non-temporal stores (no read of
-    /// the line first: a third less memory traffic for a state that does not fit the caches).
-    fn widen_into(dst: &mut [f64], src: &[Self], _stream: bool) {
-        for (d, &s) in dst.iter_mut().zip(src) {
-            *d = s.wide();
-        }
-    }
 
     /// The force list's row pass ([`ForceTerm::add_row`], which reads and writes f64) on a
     /// row of this type: the row's particles `p0..p0 + x[0].len()`, their forces added into
@@ -155,16 +147,6 @@ impl Real for f32 {
             a.mul_add(b, c)
         } else {
             a * b + c
-        }
-    }
-    #[inline(always)]
-    fn widen_into(dst: &mut [f64], src: &[f32], stream: bool) {
-        #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
-        if stream {
-            return super::avx512::widen_streaming(dst, src);
-        }
-        for (d, &s) in dst.iter_mut().zip(src) {
-            *d = f64::from(s);
         }
     }
     #[inline(always)]

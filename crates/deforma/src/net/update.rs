@@ -3,6 +3,7 @@
 //! divergence watch, in a fixed order (the same bits whatever the band cut or the sweep).
 //! Generic over the sweep's float type; the sums are taken in f64 whatever it is.
 
+use super::lanes::Lanes;
 use super::real::Real;
 
 /// Where the update also writes the new state in f64 (x0, x1, x2, v0, v1, v2 of the same
@@ -14,7 +15,7 @@ pub(super) type WriteBack<'a> = Option<[&'a mut [f64]; 6]>;
 /// sums ([`row_sums`]) while it is in cache. `stream`: see [`update`].
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub(super) fn update_row<R: Real>(
+pub(super) fn update_row<R: Lanes>(
     f: [&[R]; 3],
     h: [&mut [R]; 3],
     x: [&mut [R]; 3],
@@ -45,11 +46,11 @@ pub(super) fn update_row<R: Real>(
 /// (g only where w > 0), x ← x + dt v; `h` (the far ends' forces of in-row springs) is zeroed
 /// for the next step. Each particle on its own: any span of particles gives the same bits.
 /// With `back`, the new x and v are also written there in f64 (exactly); `stream`: with
-/// stores that do not read the lines first nor keep them in cache ([`Real::widen_into`]: for
+/// stores that do not read the lines first nor keep them in cache ([`Lanes::widen_into`]: for
 /// a state larger than the caches, which no one reads before the next step writes it again).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-pub(super) fn update<R: Real>(
+pub(super) fn update<R: Lanes>(
     f: [&[R]; 3],
     h: [&mut [R]; 3],
     x: [&mut [R]; 3],
