@@ -21,12 +21,24 @@
 use super::kernel::{Both, Put, SpringRow, Tgt};
 use super::real::Real;
 use std::arch::x86_64::*;
+use std::marker::PhantomData;
+
+// The f32 loop's bits equal the portable loop's only if that one's `Real::fma` is fused too,
+// which it is where the build has FMA (every AVX-512F target does; this says so at compile time).
+const _: () = assert!(cfg!(target_feature = "fma"));
 
 /// One 512-bit vector of a float type, and what the spring loop does with it. A mask's low
 /// `LANES` bits select lanes; the loads and stores take a pointer checked by the caller.
-pub(crate) trait Simd: Copy {
+///
+/// # Safety
+/// `LANES` is the number of floats `ld` reads and `st` writes, `FULL` has exactly its low
+/// `LANES` bits set, and `ldm` / `stm` touch only the lanes of their mask: the loop's pointer
+/// arithmetic relies on it.
+pub(crate) unsafe trait Simd: Copy {
     /// The float type of a lane.
     type S: Real;
+    /// The l² (f64) or l (f32) at or below which a lane gets no 1/l ([`Simd::inv_len`]).
+    const TINY: Self::S;
     /// Lanes a vector.
     const LANES: usize;
     /// Every lane.
@@ -55,9 +67,11 @@ pub(crate) trait Simd: Copy {
     fn fma(a: Self, b: Self, c: Self) -> Self;
     /// The lanes of `m` where a > b (false for a NaN).
     fn gt(m: u16, a: Self, b: Self) -> u16;
-    /// 1/l from l² in the lanes `m` selects, 0 where l² ≤ `tiny` and in the lanes `m` leaves
-    /// out. A NaN l² (a NaN position, whose force is NaN anyway) gives NaN in f64, 0 in f32.
-    fn inv_len(l2: Self, m: u16, tiny: Self) -> Self;
+    /// 1/l from l² in the lanes `m` selects, 0 in the lanes `m` leaves out and where the
+    /// spring has no length: in f64 where l² ≤ [`Simd::TINY`] (1e-300), in f32 where l ≤ its
+    /// `TINY` (0, as the portable loop's `l > 0`). A NaN l² (a NaN position, whose force is
+    /// NaN anyway) gives NaN in f64, 0 in f32.
+    fn inv_len(l2: Self, m: u16) -> Self;
 }
 
 /// Eight f64 lanes. 1/l by the reciprocal square root and two Newton steps.
@@ -73,8 +87,10 @@ pub(crate) struct F32x16(__m512);
 // ones are within what each function's contract makes readable or writable (an unaligned
 // access needs no alignment, and a masked one neither reads, writes nor faults on a lane its
 // mask leaves out).
-impl Simd for F64x8 {
+// SAFETY: 8 f64 lanes, FULL = 8 bits, the masked intrinsics touch only their mask's lanes.
+unsafe impl Simd for F64x8 {
     type S = f64;
+    const TINY: f64 = 1e-300;
     const LANES: usize = 8;
     const FULL: u16 = 0xFF;
     #[inline(always)]
@@ -118,8 +134,8 @@ impl Simd for F64x8 {
         u16::from(unsafe { _mm512_mask_cmp_pd_mask::<_CMP_GT_OQ>(m as u8, a.0, b.0) })
     }
     #[inline(always)]
-    fn inv_len(l2: F64x8, m: u16, tiny: F64x8) -> F64x8 {
-        let whole = Self::gt(m, l2, tiny) as u8;
+    fn inv_len(l2: F64x8, m: u16) -> F64x8 {
+        let whole = Self::gt(m, l2, Self::splat(Self::TINY)) as u8;
         unsafe {
             let mut y = _mm512_maskz_rsqrt14_pd(whole, l2.0);
             let hl2 = _mm512_mul_pd(_mm512_set1_pd(0.5), l2.0);
@@ -132,8 +148,10 @@ impl Simd for F64x8 {
     }
 }
 
-impl Simd for F32x16 {
+// SAFETY: 16 f32 lanes, FULL = 16 bits, the masked intrinsics touch only their mask's lanes.
+unsafe impl Simd for F32x16 {
     type S = f32;
+    const TINY: f32 = 0.0;
     const LANES: usize = 16;
     const FULL: u16 = 0xFFFF;
     #[inline(always)]
@@ -176,19 +194,22 @@ impl Simd for F32x16 {
     fn gt(m: u16, a: F32x16, b: F32x16) -> u16 {
         unsafe { _mm512_mask_cmp_ps_mask::<_CMP_GT_OQ>(m, a.0, b.0) }
     }
-    /// `tiny` is 0 here: l = √l², and 1/l where l > 0, as the portable loop does.
+    /// l = √l², and 1/l where l > `TINY` = 0, as the portable loop does.
     #[inline(always)]
-    fn inv_len(l2: F32x16, m: u16, tiny: F32x16) -> F32x16 {
+    fn inv_len(l2: F32x16, m: u16) -> F32x16 {
         unsafe {
             let l = _mm512_sqrt_ps(l2.0);
-            let pos = Self::gt(m, F32x16(l), tiny);
+            let pos = Self::gt(m, F32x16(l), Self::splat(Self::TINY));
             F32x16(_mm512_maskz_div_ps(pos, _mm512_set1_ps(1.0), l))
         }
     }
 }
 
 /// Where the forces of springs t..t + `LANES` go.
-pub(crate) trait Wide<V: Simd> {
+///
+/// # Safety
+/// `holds(len)` is true only if every array `put` writes holds at least `len` entries.
+pub(crate) unsafe trait Wide<V: Simd> {
     /// Whether every array of the sink holds at least `len` entries.
     fn holds(&self, len: usize) -> bool;
     /// The lanes `m` selects (all of them where `m` is [`Simd::FULL`]) of springs t...
@@ -215,7 +236,8 @@ unsafe fn accumulate<V: Simd>(p: *mut V::S, t: usize, m: u16, f: V, add: bool) {
     }
 }
 
-impl<V: Simd> Wide<V> for Both<'_, V::S> {
+// SAFETY (the three sinks): `holds` checks every array `put` writes.
+unsafe impl<V: Simd> Wide<V> for Both<'_, V::S> {
     fn holds(&self, len: usize) -> bool {
         self.0.iter().chain(&self.1).all(|s| s.len() >= len)
     }
@@ -232,7 +254,7 @@ impl<V: Simd> Wide<V> for Both<'_, V::S> {
     }
 }
 
-impl<V: Simd> Wide<V> for Tgt<'_, V::S> {
+unsafe impl<V: Simd> Wide<V> for Tgt<'_, V::S> {
     fn holds(&self, len: usize) -> bool {
         self.0.iter().all(|s| s.len() >= len)
     }
@@ -246,7 +268,7 @@ impl<V: Simd> Wide<V> for Tgt<'_, V::S> {
     }
 }
 
-impl<V: Simd> Wide<V> for Put<'_, V::S> {
+unsafe impl<V: Simd> Wide<V> for Put<'_, V::S> {
     fn holds(&self, len: usize) -> bool {
         self.0.iter().all(|s| s.len() >= len)
     }
@@ -302,18 +324,20 @@ pub(crate) fn springs_in_mask<V: Simd, const MASKED: bool>(
     unsafe { lanes::<V, Put<V::S>, true, MASKED>(a, &ins, &mut sink, len) }
 }
 
-/// A row's input arrays as pointers, each checked once to hold the row's springs.
-struct Inputs<R> {
+/// A row's input arrays as pointers, each checked once to hold the row's springs (and
+/// borrowed from the row for as long as the pointers live).
+struct Inputs<'a, R> {
     xp: [*const R; 3],
     xq: [*const R; 3],
     vp: [*const R; 3],
     vq: [*const R; 3],
     mask: *const R,
+    row: PhantomData<&'a [R]>,
 }
 
-impl<R> Inputs<R> {
+impl<'a, R> Inputs<'a, R> {
     /// The pointers of `a`'s arrays; panics unless each holds `len` entries.
-    fn of(a: &SpringRow<R>, len: usize) -> Inputs<R> {
+    fn of(a: &SpringRow<'a, R>, len: usize) -> Inputs<'a, R> {
         let all = a.xp.iter().chain(&a.xq).chain(&a.vp).chain(&a.vq);
         assert!(
             all.chain([&a.mask]).all(|s| s.len() >= len),
@@ -326,6 +350,7 @@ impl<R> Inputs<R> {
             vp: p(a.vp),
             vq: p(a.vq),
             mask: a.mask.as_ptr(),
+            row: PhantomData,
         }
     }
 }
@@ -337,7 +362,6 @@ struct Consts<V> {
     kd: V,
     neg_k_rest: V,
     lim2: V,
-    tiny: V,
 }
 
 /// The forces of springs t..t + `LANES` (the lanes `m` selects; the others 0) and the lanes
@@ -349,7 +373,7 @@ struct Consts<V> {
 /// arrays hold `len` entries; the caller, that t + bits ≤ `len`).
 #[inline(always)]
 unsafe fn forces<V: Simd, const IN_MASK: bool, const MASKED: bool>(
-    p: &Inputs<V::S>,
+    p: &Inputs<'_, V::S>,
     t: usize,
     m: u16,
     c: &Consts<V>,
@@ -377,7 +401,7 @@ unsafe fn forces<V: Simd, const IN_MASK: bool, const MASKED: bool>(
         m
     };
     let over = V::gt(counted, l2, c.lim2);
-    let y = V::inv_len(l2, m, c.tiny);
+    let y = V::inv_len(l2, m);
     // k (l − L) / l = k − k L / l
     let mut e = V::fma(c.neg_k_rest, y, c.k);
     let mut kd = c.kd;
@@ -402,7 +426,7 @@ unsafe fn forces<V: Simd, const IN_MASK: bool, const MASKED: bool>(
 #[target_feature(enable = "avx512f")]
 unsafe fn lanes<V: Simd, S: Wide<V>, const IN_MASK: bool, const MASKED: bool>(
     a: &SpringRow<V::S>,
-    p: &Inputs<V::S>,
+    p: &Inputs<'_, V::S>,
     sink: &mut S,
     len: usize,
 ) -> bool {
@@ -413,7 +437,6 @@ unsafe fn lanes<V: Simd, S: Wide<V>, const IN_MASK: bool, const MASKED: bool>(
         kd: V::splat(kd),
         neg_k_rest: V::splat(-(k * rest)),
         lim2: V::splat(<V::S as Real>::tear_bound(a.tension_limit2())),
-        tiny: V::splat(if V::LANES == 8 { of(1e-300) } else { of(0.0) }),
     };
     let n = V::LANES;
     let mut over = 0u16;

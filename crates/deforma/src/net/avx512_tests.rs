@@ -173,47 +173,48 @@ fn the_f32_vector_loop_is_the_portable_loop_bit_for_bit() {
     }
 }
 
+/// Whether the loop's tension flag is raised on an `n`-spring row whose springs are all far
+/// under the limit but the one at `at`, stretched far over it: as the row is, and with that
+/// spring's mask 0.
+fn flags<V: Simd>(n: usize, at: usize, kind: Kind, masked: bool) -> (bool, bool) {
+    let mut rng = Lcg(at as u64 + 1);
+    let mut r = row::<V::S>(&mut rng, n, false);
+    for t in 0..n {
+        for a in 0..3 {
+            let reach = if t == at { 40.0 } else { 1.0 };
+            r.x[3 + a][t] = r.x[a][t] + V::S::of(if a == 0 { reach } else { 0.0 });
+        }
+    }
+    let mut out = prefilled::<V::S>(&mut rng, n);
+    let raised = with_sink(kind, &mut out, &mut |s| vector::<V>(&args(&r), masked, s));
+    r.mask[at] = V::S::ZERO;
+    let still = with_sink(kind, &mut out, &mut |s| vector::<V>(&args(&r), masked, s));
+    (raised, still)
+}
+
 #[test]
 fn the_tension_flag_is_raised_by_a_stretched_spring_alone_and_only_where_counted() {
-    // One stretched spring at each position of a 37-spring row (two pairs of 16 and a tail of
-    // 5): the flag is raised, unless that spring's mask is 0 where the mask counts.
-    let law_scale = |l: f64| LAW.stiffness * (l - 1.7);
-    for at in 0..37 {
-        let mut rng = Lcg(at as u64 + 1);
-        let n = 37;
-        let mut r = row::<f64>(&mut rng, n, false);
-        for t in 0..n {
-            for a in 0..3 {
-                // Every spring at a length whose tension is far under the limit...
-                r.x[3 + a][t] = r.x[a][t] + if a == 0 { 1.0 } else { 0.0 };
+    // Lengths 37, 45, 53, 69: pairs of vectors and a masked tail of 5, with no, one or two
+    // whole vectors between, for 8 and 16 lanes; the stretched spring at every position. Its
+    // tension, 70 (40 − 1.7), is over the limit of 50; every other's, 70 |1 − 1.7|, under it.
+    // A mask of 0 hides it where the mask counts: the flat sweep's stored loop (`Put`) and a
+    // masked (torn) row.
+    for n in [37, 45, 53, 69] {
+        for at in 0..n {
+            for kind in [Kind::Both, Kind::Tgt, Kind::Put] {
+                for masked in [false, true] {
+                    let counts = masked || matches!(kind, Kind::Put);
+                    for (lanes, (raised, still)) in [
+                        (8, flags::<F64x8>(n, at, kind, masked)),
+                        (16, flags::<F32x16>(n, at, kind, masked)),
+                    ] {
+                        let case = format!("{lanes} lanes, n {n}, at {at}, {kind:?}, {masked}");
+                        assert!(raised, "{case}: the stretched spring not flagged");
+                        assert_eq!(still, !counts, "{case}: with its mask 0");
+                    }
+                }
             }
         }
-        // ...but one.
-        r.x[3][at] = r.x[0][at] + 40.0;
-        assert!(law_scale(1.0).abs() < 50.0 && law_scale(40.0) > 50.0);
-        let a = args(&r);
-        let mut out = prefilled::<f64>(&mut rng, n);
-        let over = with_sink(Kind::Both, &mut out, &mut |s| vector::<F64x8>(&a, false, s));
-        assert!(over, "the spring at {at} over the limit");
-        r.mask[at] = 0.0;
-        let a = args(&r);
-        let hidden = with_sink(Kind::Put, &mut out, &mut |s| vector::<F64x8>(&a, false, s));
-        assert!(!hidden, "the spring at {at}, its mask 0, counted");
-        let r32 = Row::<f32> {
-            x: r.x.clone().map(|c| c.iter().map(|&s| s as f32).collect()),
-            v: r.v.clone().map(|c| c.iter().map(|&s| s as f32).collect()),
-            mask: r.mask.iter().map(|&s| s as f32).collect(),
-        };
-        let a = args(&r32);
-        let mut out32 = prefilled::<f32>(&mut rng, n);
-        let over = with_sink(Kind::Both, &mut out32, &mut |s| {
-            vector::<F32x16>(&a, false, s)
-        });
-        assert!(over, "f32: the spring at {at} over the limit, unmasked");
-        let hidden = with_sink(Kind::Both, &mut out32, &mut |s| {
-            vector::<F32x16>(&a, true, s)
-        });
-        assert!(!hidden, "f32: the spring at {at}, its mask 0, counted");
     }
 }
 
@@ -286,11 +287,7 @@ fn one_over_the_length_is_within_three_parts_in_ten_to_the_sixteen() {
         // SAFETY: 8-element arrays, read and written whole; AVX-512F as in the module.
         unsafe {
             let v = F64x8::ld(l2.as_ptr(), 0);
-            F64x8::st(
-                y.as_mut_ptr(),
-                0,
-                F64x8::inv_len(v, 0xFF, F64x8::splat(1e-300)),
-            );
+            F64x8::st(y.as_mut_ptr(), 0, F64x8::inv_len(v, 0xFF));
         }
         for (&y, &l2) in y.iter().zip(&l2) {
             worst = worst.max(relative_error(y, l2));
@@ -312,11 +309,7 @@ fn coincident_or_tiny_or_masked_out_lanes_get_no_inverse_length() {
     unsafe {
         let v = F64x8::ld(l2.as_ptr(), 0);
         // Lanes 0..7 selected, the last left out.
-        F64x8::st(
-            y.as_mut_ptr(),
-            0,
-            F64x8::inv_len(v, 0x7F, F64x8::splat(1e-300)),
-        );
+        F64x8::st(y.as_mut_ptr(), 0, F64x8::inv_len(v, 0x7F));
     }
     assert_eq!(&y[..3], &[0.0; 3], "l² ≤ 1e-300");
     // A NaN l² (from a NaN position: that spring's force is NaN whatever 1/l is) stays NaN
@@ -347,11 +340,7 @@ fn coincident_or_tiny_or_masked_out_lanes_get_no_inverse_length() {
     // SAFETY: 16-element arrays.
     unsafe {
         let v = F32x16::ld(l2.as_ptr(), 0);
-        F32x16::st(
-            y.as_mut_ptr(),
-            0,
-            F32x16::inv_len(v, 0x7FFF, F32x16::splat(0.0)),
-        );
+        F32x16::st(y.as_mut_ptr(), 0, F32x16::inv_len(v, 0x7FFF));
     }
     assert_eq!(&y[..2], &[0.0, 0.0]);
     assert_eq!(

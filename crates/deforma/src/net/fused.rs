@@ -136,12 +136,12 @@ fn band_rows_for(nx: usize, ny: usize, threads: usize) -> usize {
 }
 
 /// The fewest particles for which the f32 sweep's write-back into the f64 state streams past
-/// the caches: 2¹⁸, an f64 state of 12.6 MB, which with the f32 copy and the bands' rows no
-/// longer stays in a 32 MB L3 from one step to the next. Measured (`deforma bench --set
-/// sim.precision=f32`, same-minute A/B on a 2-core AMD EPYC, Zen 5): at 1000 × 1000 streaming
-/// is faster (the f64 state is written and never read by the step, so reading each line before
-/// writing it is wasted traffic); at 100 × 100 and 316 × 316, where the state stays in cache,
-/// slower.
+/// the caches: 2¹⁸ (an f64 state of 12.6 MB and an f32 copy of 6.3 MB, most of a 32 MB L3
+/// shared with everything else). Measured (`deforma bench --set sim.precision=f32`, same-minute
+/// A/B on a 2-core AMD EPYC, Zen 5): streaming is faster at 724 × 724 and 1000 × 1000 (the f64
+/// state is written and never read by the step, so reading each line before writing it is
+/// wasted traffic), even at 512 × 512, and slower at 100 × 100 and 316 × 316, where the state
+/// stays in cache; the threshold sits between those.
 const STREAM_BACK: usize = 1 << 18;
 
 /// Whether the write-back of a net of `n` particles, if it has one (`back`), streams (see

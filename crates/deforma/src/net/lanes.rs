@@ -26,9 +26,11 @@ pub(super) trait Lanes: Real {
     /// for a torn family to give the same bits.
     fn rows_differ(axial: bool) -> bool;
     /// `dst[i] = src[i].wide()` (the f32 sweep's write-back into the f64 state); `stream`:
-    /// where the build has AVX-512F, the whole cache lines of `dst` by non-temporal stores (no
-    /// read of the line first: a third less memory traffic for a state larger than the
-    /// caches, which the step never reads).
+    /// where the build has AVX-512F, the whole cache lines of `dst` by non-temporal stores, no
+    /// read of each line first. For a state larger than the caches that is a third less memory
+    /// traffic a particle: the step reads 28 bytes (x, v, 1/m in f32) and writes 24; the
+    /// write-back's 48 bytes cost 96 with the read of each line before it is written, 48
+    /// without (148 → 100).
     fn widen_into(dst: &mut [f64], src: &[Self], stream: bool);
 }
 
@@ -54,7 +56,9 @@ impl Lanes for f64 {
     }
     /// Never called: no f64 sweep writes back (its state is the f64 one).
     fn widen_into(dst: &mut [f64], src: &[f64], _stream: bool) {
-        dst.copy_from_slice(src);
+        for (d, &s) in dst.iter_mut().zip(src) {
+            *d = s;
+        }
     }
 }
 

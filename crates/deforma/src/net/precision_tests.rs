@@ -242,7 +242,7 @@ fn the_f32_step_is_the_f64_step_to_f32_rounding_and_the_same_bits_for_any_cut() 
 
 /// The kernel's pre-check (whether the row loop flags a spring possibly over the limit) for
 /// springs from the origin to `xq`, at rest, in `R`; `alive` false: a broken spring (mask 0).
-fn pre_check<R: Real>(
+fn pre_check<R: crate::net::lanes::Lanes>(
     law: SpringLaw,
     rest: f64,
     limit: f64,
@@ -268,16 +268,32 @@ fn pre_check<R: Real>(
     let mut f: [Vec<R>; 3] = std::array::from_fn(|_| vec![R::ZERO; n]);
     let [a, b, c] = &mut f;
     let sink = crate::net::kernel::Put([&mut a[..], &mut b[..], &mut c[..]]);
-    spring_row::<R, true, false, _>(&row, sink)
+    let portable = spring_row::<R, true, false, _>(&row, sink);
+    // And the loop the sweeps take for such a row (the AVX-512 one where the build has it):
+    // the same flag.
+    let [a, b, c] = &mut f;
+    let sink = crate::net::kernel::Put([&mut a[..], &mut b[..], &mut c[..]]);
+    let intact = alive.iter().all(|&a| a);
+    assert_eq!(
+        R::put(&row, intact, false, sink),
+        portable,
+        "the sweeps' loop's flag"
+    );
+    portable
 }
 
 /// [`pre_check`] of springs along x of the given lengths.
-fn flagged<R: Real>(law: SpringLaw, rest: f64, limit: f64, lengths: &[f64]) -> bool {
+fn flagged<R: crate::net::lanes::Lanes>(
+    law: SpringLaw,
+    rest: f64,
+    limit: f64,
+    lengths: &[f64],
+) -> bool {
     flagged_alive::<R>(law, rest, limit, lengths, &vec![true; lengths.len()])
 }
 
 /// The same with some springs broken (`alive` false: mask 0).
-fn flagged_alive<R: Real>(
+fn flagged_alive<R: crate::net::lanes::Lanes>(
     law: SpringLaw,
     rest: f64,
     limit: f64,
@@ -333,13 +349,13 @@ fn the_parallel_banded_sweep_writes_the_f32_state_back_exactly() {
     for nodes in [[130, 70], [520, 510]] {
         writes_back_exactly(nodes);
     }
-}
-
-fn writes_back_exactly(nodes: [u32; 2]) {
     assert!(
         !super::streams_back(false, 1 << 20),
         "no write-back, nothing to stream"
     );
+}
+
+fn writes_back_exactly(nodes: [u32; 2]) {
     let (net, x, v, w, contact) = setup_nodes(DampingMode::Relative, nodes);
     assert!(parallel(net.len()));
     assert_eq!(

@@ -11,9 +11,11 @@
 //!
 //! and its negative on b. The loops that apply it to whole rows (the gather kernel in
 //! `net/mod.rs`, the fused sweep's portable loop in `net/fused.rs`) call [`SpringLaw::force`];
-//! the fused sweep's AVX-512 lanes compute the same expression eight springs at a time (1/l by
-//! a refined reciprocal square root instead of a division), pinned to it by the fused-step
-//! test (`fused_step_matches_the_reference_and_is_independent_of_bands`).
+//! the fused sweep's AVX-512 loop (`net/avx512.rs`) computes the same expression eight f64
+//! springs at a time (1/l by a refined reciprocal square root instead of a division: within
+//! 3e-16 of it) or sixteen f32 springs (the exact square root and division: the same bits),
+//! pinned to it by `net/avx512_tests.rs` and the fused-step test
+//! (`fused_step_matches_the_reference_and_is_independent_of_bands`).
 
 use super::real::Real;
 use super::DampingMode;
