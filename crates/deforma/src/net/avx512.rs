@@ -59,6 +59,36 @@ pub(crate) unsafe trait Simd: Copy {
     /// # Safety
     /// `p.add(t)` points at n writable floats.
     unsafe fn stm(p: *mut Self::S, t: usize, m: u16, v: Self);
+    /// Every lane where `m` is [`Simd::FULL`] (one whole load), else the lanes of `m`.
+    ///
+    /// # Safety
+    /// As [`Simd::ldm`]'s (as [`Simd::ld`]'s for a full mask).
+    #[inline(always)]
+    unsafe fn load(p: *const Self::S, t: usize, m: u16) -> Self {
+        // SAFETY: the contract.
+        unsafe {
+            if m == Self::FULL {
+                Self::ld(p, t)
+            } else {
+                Self::ldm(p, t, m)
+            }
+        }
+    }
+    /// Every lane where `m` is [`Simd::FULL`] (one whole store), else the lanes of `m`.
+    ///
+    /// # Safety
+    /// As [`Simd::stm`]'s (as [`Simd::st`]'s for a full mask).
+    #[inline(always)]
+    unsafe fn store(p: *mut Self::S, t: usize, m: u16, v: Self) {
+        // SAFETY: the contract.
+        unsafe {
+            if m == Self::FULL {
+                Self::st(p, t, v);
+            } else {
+                Self::stm(p, t, m, v);
+            }
+        }
+    }
     fn splat(x: Self::S) -> Self;
     fn add(a: Self, b: Self) -> Self;
     fn sub(a: Self, b: Self) -> Self;
@@ -225,14 +255,10 @@ pub(crate) unsafe trait Wide<V: Simd> {
 /// As [`Wide::put`]'s, for the array at `p`.
 #[inline(always)]
 unsafe fn accumulate<V: Simd>(p: *mut V::S, t: usize, m: u16, f: V, add: bool) {
-    let op = |old: V| if add { V::add(old, f) } else { V::sub(old, f) };
     // SAFETY: the contract.
     unsafe {
-        if m == V::FULL {
-            V::st(p, t, op(V::ld(p, t)));
-        } else {
-            V::stm(p, t, m, op(V::ldm(p, t, m)));
-        }
+        let old = V::load(p, t, m);
+        V::store(p, t, m, if add { V::add(old, f) } else { V::sub(old, f) });
     }
 }
 
@@ -276,24 +302,21 @@ unsafe impl<V: Simd> Wide<V> for Put<'_, V::S> {
     #[inline(always)]
     unsafe fn put(&mut self, t: usize, f: [V; 3], m: u16) {
         for (a, f) in f.into_iter().enumerate() {
-            let p = self.0[a].as_mut_ptr();
             // SAFETY: the contract.
-            unsafe {
-                if m == V::FULL {
-                    V::st(p, t, f);
-                } else {
-                    V::stm(p, t, m, f);
-                }
-            }
+            unsafe { V::store(self.0[a].as_mut_ptr(), t, m, f) };
         }
     }
 }
 
 /// [`super::spring_row`] for relative damping, `LANES` springs at a time; the row's last
 /// `len % LANES` springs in one masked pass of the same arithmetic. `MASKED`: multiply by the
-/// alive mask (f32 only: a torn f64 row takes the portable loop).
+/// alive mask (f32 only: a torn f64 row takes the portable loop). `IN_MASK`: only the springs
+/// the row's mask keeps can report a tension over the limit — the flat sweep's row of a whole
+/// family (`net/flat.rs`), whose mask is 0 at the wrap-around pairs, pairs of particles no
+/// spring joins: their forces are computed like any other (the caller clears them), but a
+/// wrap-around pair spans the net's width.
 #[inline(always)]
-pub(crate) fn springs<V: Simd, S: Wide<V>, const MASKED: bool>(
+pub(crate) fn springs<V: Simd, S: Wide<V>, const IN_MASK: bool, const MASKED: bool>(
     a: &SpringRow<V::S>,
     mut sink: S,
 ) -> bool {
@@ -302,26 +325,7 @@ pub(crate) fn springs<V: Simd, S: Wide<V>, const MASKED: bool>(
     assert!(sink.holds(len), "a sink shorter than its row of springs");
     // SAFETY: every input array and every sink array holds `len` entries (checked above);
     // this module is built only for AVX-512F targets, which `lanes` requires.
-    unsafe { lanes::<V, S, false, MASKED>(a, &ins, &mut sink, len) }
-}
-
-/// [`springs`] over the flat sweep's row of a whole family (`net/flat.rs`), whose mask is 0 at
-/// the wrap-around pairs, pairs of particles no spring joins: their forces are computed like
-/// any other (the caller clears them), but only the springs the mask keeps can report a tension
-/// over the limit (a wrap-around pair spans the net's width).
-#[inline(always)]
-pub(crate) fn springs_in_mask<V: Simd, const MASKED: bool>(
-    a: &SpringRow<V::S>,
-    mut sink: Put<V::S>,
-) -> bool {
-    let len = a.mask.len();
-    let ins = Inputs::of(a, len);
-    assert!(
-        Wide::<V>::holds(&sink, len),
-        "a sink shorter than its row of springs"
-    );
-    // SAFETY: as in `springs`.
-    unsafe { lanes::<V, Put<V::S>, true, MASKED>(a, &ins, &mut sink, len) }
+    unsafe { lanes::<V, S, IN_MASK, MASKED>(a, &ins, &mut sink, len) }
 }
 
 /// A row's input arrays as pointers, each checked once to hold the row's springs (and
@@ -379,13 +383,7 @@ unsafe fn forces<V: Simd, const IN_MASK: bool, const MASKED: bool>(
     c: &Consts<V>,
 ) -> ([V; 3], u16) {
     // SAFETY: the contract.
-    let load = |s: *const V::S| unsafe {
-        if m == V::FULL {
-            V::ld(s, t)
-        } else {
-            V::ldm(s, t, m)
-        }
-    };
+    let load = |s: *const V::S| unsafe { V::load(s, t, m) };
     let dx = |i: usize| V::sub(load(p.xq[i]), load(p.xp[i]));
     let d = [dx(0), dx(1), dx(2)];
     let l2 = V::fma(d[0], d[0], V::fma(d[1], d[1], V::mul(d[2], d[2])));

@@ -126,15 +126,15 @@ fn portable<R: Real>(a: &SpringRow<R>, torn: bool, sink: AnySink<'_, R>) -> bool
 }
 
 /// The vector loop over `a` into `sink`: [`springs`] for `Both` and `Tgt`, the flat sweep's
-/// [`springs_in_mask`] for `Put`.
+/// [`springs`] with `IN_MASK` for `Put`.
 fn vector<V: Simd>(a: &SpringRow<V::S>, torn: bool, sink: AnySink<'_, V::S>) -> bool {
     match (sink, torn) {
-        (AnySink::Both(s), false) => springs::<V, _, false>(a, s),
-        (AnySink::Both(s), true) => springs::<V, _, true>(a, s),
-        (AnySink::Tgt(s), false) => springs::<V, _, false>(a, s),
-        (AnySink::Tgt(s), true) => springs::<V, _, true>(a, s),
-        (AnySink::Put(s), false) => springs_in_mask::<V, false>(a, s),
-        (AnySink::Put(s), true) => springs_in_mask::<V, true>(a, s),
+        (AnySink::Both(s), false) => springs::<V, _, false, false>(a, s),
+        (AnySink::Both(s), true) => springs::<V, _, false, true>(a, s),
+        (AnySink::Tgt(s), false) => springs::<V, _, false, false>(a, s),
+        (AnySink::Tgt(s), true) => springs::<V, _, false, true>(a, s),
+        (AnySink::Put(s), false) => springs::<V, _, true, false>(a, s),
+        (AnySink::Put(s), true) => springs::<V, _, true, true>(a, s),
     }
 }
 

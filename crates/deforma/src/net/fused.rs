@@ -50,8 +50,6 @@ struct Band<R> {
     contacts: usize,
     over: Vec<(usize, usize)>,
     bad: bool,
-    /// Whether the write-back streams past the caches ([`streams_back`]).
-    stream: bool,
 }
 
 /// Scratch of the fused step in the float type `R` (`sim.precision`), kept between steps so a
@@ -109,7 +107,6 @@ impl<R: Real> FusedScratch<R> {
                 contacts: 0,
                 over: Vec::new(),
                 bad: false,
-                stream: false,
                 buf: RowBuf::default(),
             })
             .collect();
@@ -260,10 +257,6 @@ impl Net {
             );
         }
         scratch.fit(nx, ny, rayon::current_num_threads());
-        let stream = streams_back(back.is_some(), n);
-        for band in &mut scratch.bands {
-            band.stream = stream;
-        }
         let band_rows = scratch.band_rows;
         let ups = std::mem::take(&mut scratch.ups);
         let chunk = band_rows * nx;
@@ -576,6 +569,7 @@ impl Net {
             );
         }
         let w = &inv_mass[p0..p0 + nx];
+        let stream = streams_back(back.is_some(), self.len());
         let (xo, vo) = own.split_at_mut(3);
         let [hx, hy, hz] = band.h.split_mut();
         let [xx, xy, xz] = xo else { unreachable!() };
@@ -597,7 +591,7 @@ impl Net {
             gravity,
             dt,
             back,
-            band.stream,
+            stream,
         );
         band.bad |= !(v2.is_finite() && sx0.is_finite() && sx1.is_finite() && sx2.is_finite());
         *sum = [

@@ -47,7 +47,7 @@ impl Lanes for f64 {
     fn put(a: &SpringRow, intact: bool, axial: bool, sink: Put) -> bool {
         match (intact, axial) {
             #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
-            (true, false) => super::avx512::springs_in_mask::<F64x8, false>(a, sink),
+            (true, false) => super::avx512::springs::<F64x8, Put, true, false>(a, sink),
             _ => masked(a, axial, sink),
         }
     }
@@ -75,7 +75,7 @@ impl Lanes for f32 {
     fn put(a: &SpringRow<f32>, _intact: bool, axial: bool, sink: Put<f32>) -> bool {
         #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
         if !axial {
-            return super::avx512::springs_in_mask::<F32x16, true>(a, sink);
+            return super::avx512::springs::<F32x16, Put<f32>, true, true>(a, sink);
         }
         masked(a, axial, sink)
     }
@@ -116,7 +116,7 @@ struct F32x16;
 fn wide<S: Sink + Wide<F64x8>>(a: &SpringRow, intact: bool, axial: bool, sink: S) -> bool {
     match (intact, axial) {
         #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
-        (true, false) => super::avx512::springs::<F64x8, S, false>(a, sink),
+        (true, false) => super::avx512::springs::<F64x8, S, false, false>(a, sink),
         _ => portable(a, intact, axial, sink),
     }
 }
@@ -134,9 +134,9 @@ fn narrow<S: Sink<f32> + Wide<F32x16>>(
     #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
     if !axial {
         return if intact {
-            super::avx512::springs::<F32x16, S, false>(a, sink)
+            super::avx512::springs::<F32x16, S, false, false>(a, sink)
         } else {
-            super::avx512::springs::<F32x16, S, true>(a, sink)
+            super::avx512::springs::<F32x16, S, false, true>(a, sink)
         };
     }
     portable(a, intact, axial, sink)
