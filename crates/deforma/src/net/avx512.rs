@@ -16,6 +16,10 @@
 //! two `unsafe` modules, with `waves::stream`: vector loads and stores within checked slices,
 //! masked ones touching only the lanes their mask selects, and intrinsics in a module built
 //! only for AVX-512F targets.)
+//!
+//! Beside the loop: a row's sums for the divergence watch ([`row_sums`], the portable sums'
+//! bits with the lanes in registers) and the f32 write-back's streaming stores
+//! ([`widen_streaming`]).
 #![allow(unsafe_code)]
 
 use super::kernel::{Both, Put, SpringRow, Tgt};
@@ -492,6 +496,94 @@ pub(crate) fn widen_streaming(dst: &mut [f64], src: &[f32]) {
     }
     // SAFETY: a fence has no operands; SSE, which every x86-64 has.
     unsafe { _mm_sfence() };
+}
+
+/// A float type whose eight consecutive values load as eight f64 lanes (exactly: f32 → f64).
+///
+/// # Safety
+/// `ld8` reads only the lanes its mask selects: [`row_sums`]' tail relies on it.
+pub(crate) unsafe trait Eight: Real {
+    /// The values at `p.add(t)` selected by `m` (its low bits), widened; the others +0.
+    ///
+    /// # Safety
+    /// `p.add(t)` points at as many readable floats as `m` selects from its lowest bit.
+    unsafe fn ld8(p: *const Self, t: usize, m: u8) -> __m512d;
+}
+
+// SAFETY: a whole load for the full mask, else a masked one (no access to other lanes).
+unsafe impl Eight for f64 {
+    #[inline(always)]
+    unsafe fn ld8(p: *const f64, t: usize, m: u8) -> __m512d {
+        unsafe {
+            if m == 0xFF {
+                _mm512_loadu_pd(p.add(t))
+            } else {
+                _mm512_maskz_loadu_pd(m, p.add(t))
+            }
+        }
+    }
+}
+
+// SAFETY: as for f64, eight f32s.
+unsafe impl Eight for f32 {
+    #[inline(always)]
+    unsafe fn ld8(p: *const f32, t: usize, m: u8) -> __m512d {
+        unsafe {
+            let h = if m == 0xFF {
+                _mm256_loadu_ps(p.add(t))
+            } else {
+                _mm256_maskz_loadu_ps(m, p.add(t))
+            };
+            _mm512_cvtps_pd(h)
+        }
+    }
+}
+
+/// A row's Σ|v|² and Σx per axis with [`super::update::row_sums`]'s bits: the same eight
+/// lanes from the row's start, each summed in the same order (axis by axis, `v * v` rounded
+/// before the add), with the row's last `nx % 8` values one masked load whose missing lanes
+/// are +0. Adding +0 changes no lane: each starts at +0 and no sum from +0 becomes −0 (in
+/// round-to-nearest x + y is −0 only when both are), and x + 0 = x for every other x, NaN
+/// and the infinities included. The lanes stay in registers; the portable loop's scalar
+/// tail wrote them through memory, whose reloads as whole vectors stalled (a quarter of a
+/// 20 × 20 step).
+#[inline(always)]
+pub(crate) fn row_sums<R: Eight>(x: [&[R]; 3], v: [&[R]; 3]) -> [f64; 4] {
+    let nx = x[0].len();
+    for s in x.iter().chain(&v) {
+        assert!(
+            s.len() >= nx,
+            "a row's sums given arrays shorter than its x"
+        );
+    }
+    let (full, rest) = (nx - nx % 8, (nx % 8) as u32);
+    let tail = ((1u32 << rest) - 1) as u8;
+    // SAFETY: every array holds nx values (checked above): the whole loads read t..t + 8 with
+    // t + 8 ≤ full ≤ nx, the masked one the nx % 8 values from full; AVX-512F as in the module.
+    unsafe {
+        let mut v2 = _mm512_setzero_pd();
+        let mut sx = [_mm512_setzero_pd(); 3];
+        for (a, (xs, vs)) in x.into_iter().zip(v).enumerate() {
+            let (xp, vp) = (xs.as_ptr(), vs.as_ptr());
+            let mut t = 0;
+            while t < full {
+                let w = R::ld8(vp, t, 0xFF);
+                v2 = _mm512_add_pd(v2, _mm512_mul_pd(w, w));
+                sx[a] = _mm512_add_pd(sx[a], R::ld8(xp, t, 0xFF));
+                t += 8;
+            }
+            // The last nx % 8 (where there are none, a load of no lane: +0 added).
+            let w = R::ld8(vp, full, tail);
+            v2 = _mm512_add_pd(v2, _mm512_mul_pd(w, w));
+            sx[a] = _mm512_add_pd(sx[a], R::ld8(xp, full, tail));
+        }
+        let lanes = |l: __m512d| {
+            let mut o = [0.0; 8];
+            _mm512_storeu_pd(o.as_mut_ptr(), l);
+            super::real::lane_sum(&o)
+        };
+        [lanes(v2), lanes(sx[0]), lanes(sx[1]), lanes(sx[2])]
+    }
 }
 
 #[cfg(test)]

@@ -430,3 +430,61 @@ fn a_short_position_row_is_refused() {
 fn a_short_velocity_row_is_refused() {
     with_one_short(Kind::Put, 7);
 }
+
+/// The row sums' values for a test: mostly ordinary, with −0, values far apart in size (so
+/// the order of the additions shows in the last bits) and, where asked, a NaN or an infinity.
+fn sums_input<R: Real>(rng: &mut Lcg, n: usize, odd: Option<(usize, f64)>) -> [Vec<R>; 6] {
+    let mut a: [Vec<R>; 6] = std::array::from_fn(|k| {
+        (0..n)
+            .map(|t| match (t + k) % 9 {
+                0 => R::of(-0.0),
+                1 => R::of(1e7 * rng.next()),
+                _ => R::of(3.0 * rng.next()),
+            })
+            .collect()
+    });
+    if let Some((t, x)) = odd {
+        if t < n {
+            a[t % 6][t] = R::of(x);
+        }
+    }
+    a
+}
+
+fn same_sums<R: Eight + Real>(n: usize, odd: Option<(usize, f64)>) {
+    let mut rng = Lcg(n as u64 * 977 + 5);
+    let a = sums_input::<R>(&mut rng, n, odd);
+    let x = [&a[0][..], &a[1][..], &a[2][..]];
+    let v = [&a[3][..], &a[4][..], &a[5][..]];
+    let (vector, portable) = (row_sums(x, v), crate::net::lanes::portable_row_sums(x, v));
+    assert_eq!(
+        vector.map(f64::to_bits),
+        portable.map(f64::to_bits),
+        "row of {n} ({odd:?}): {vector:?} against {portable:?}"
+    );
+}
+
+#[test]
+fn the_vector_row_sums_are_the_portable_ones_bit_for_bit() {
+    for n in 0..70 {
+        same_sums::<f64>(n, None);
+        same_sums::<f32>(n, None);
+        for odd in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300] {
+            for t in [0, n / 2, n.saturating_sub(1)] {
+                same_sums::<f64>(n, Some((t, odd)));
+                same_sums::<f32>(n, Some((t, odd)));
+            }
+        }
+    }
+    // A row of −0 alone: its Σx stays +0, as the portable lanes (started at +0) give.
+    let z = vec![-0.0f64; 13];
+    let s = row_sums([&z[..], &z, &z], [&z[..], &z, &z]);
+    assert_eq!(s.map(f64::to_bits), [0.0f64.to_bits(); 4]);
+}
+
+#[test]
+#[should_panic(expected = "shorter than its x")]
+fn a_short_array_of_the_row_sums_is_refused() {
+    let (a, b) = (vec![1.0f64; 9], vec![1.0f64; 8]);
+    row_sums([&a[..], &a, &a], [&a[..], &b, &a]);
+}

@@ -21,11 +21,16 @@
 //! 2. Each particle's force is summed in the banded sweep's order: the springs of the family
 //!    rows two below pulling on it (far ends, in family order), then one below, then the
 //!    springs it is the source of (in family order); the in-row springs' far ends apart, added
-//!    at the update (the banded sweep's `h` row). ±0 from a masked spring changes no sum (a
-//!    sum that starts at +0 never becomes −0).
-//! 3. Row by row, the force list's row pass ([`ForceTerm::add_row`]); then the update of the
-//!    whole net at once ([`super::update::update`], the banded sweep's own, particle by
-//!    particle), and each row's sums ([`super::update::row_sums`]).
+//!    at the update (the banded sweep's `h` row). Each sum starts at +0 and is taken eight
+//!    particles at a time in registers, every term read at every particle: the family buffers
+//!    hold +0 before and after their springs (`pad`), and ±0 from a masked or missing spring
+//!    changes no sum (a sum that starts at +0 never becomes −0).
+//! 3. Where the force list adds nothing to the whole net ([`Real::idle`]: the ball far from
+//!    it, no other term), each axis's sums feed the update in the same pass (`fold_update`):
+//!    no sum goes through memory. Otherwise the sums are stored, the force list's row pass
+//!    adds to them row by row ([`ForceTerm::add_row`]), and the update of the whole net
+//!    follows ([`super::update::update`], the banded sweep's own, particle by particle). Then
+//!    each row's sums ([`super::update::row_sums`]).
 //! 4. The tension check, where a family's loop found a spring possibly over the limit: each
 //!    spring exactly, in the banded sweep's order (row, family, column).
 
@@ -62,8 +67,12 @@ pub(crate) struct FlatScratch<R> {
     ny: usize,
     /// The families' offsets (di, dj) the buffers were made for.
     offsets: Vec<(isize, usize)>,
-    /// Per family (pointing up): the force of spring t on its source end, per axis.
+    /// Per family (pointing up): the force of spring t on its source end, per axis, at index
+    /// `pad + t`; +0 everywhere else (`pad` entries before spring 0 and up to `pad + n` after
+    /// it), so that stage 2 reads every family at every particle.
     pub(super) force: Vec<[Vec<R>; 3]>,
+    /// The largest family offset (o = dj·nx + di) rounded up to 8.
+    pad: usize,
     /// Per family: 1 where spring t has a far end on the grid, 0 where not.
     pub(super) valid: Vec<Vec<R>>,
     /// Per family: the columns whose spring has no far end on the grid (i + di off it).
@@ -96,9 +105,15 @@ impl<R: Real> FlatScratch<R> {
         let n = nx * ny;
         self.nx = nx;
         self.ny = ny;
+        self.pad = ups
+            .iter()
+            .map(|up| offset(up, nx))
+            .max()
+            .unwrap_or(0)
+            .next_multiple_of(8);
         self.force = ups
             .iter()
-            .map(|_| std::array::from_fn(|_| vec![R::ZERO; n]))
+            .map(|_| std::array::from_fn(|_| vec![R::ZERO; self.pad + n]))
             .collect();
         self.valid = ups
             .iter()
@@ -141,6 +156,85 @@ fn offset(up: &Up, nx: usize) -> usize {
     (up.dj as isize * nx as isize + up.di) as usize
 }
 
+/// Stage 2's sums are taken for this many particles at a time, in registers.
+const L: usize = 8;
+
+/// The sums at particles `i..i + L`: from +0, each term's `f[i + l]` in the terms' order, added
+/// for a source term (`false`) and subtracted for a far end (`true`): the sums the banded
+/// sweep makes particle by particle. A +0 read where a term has no spring leaves a sum as it is
+/// (a sum from +0 is never −0, and x ± 0 = x for every other x).
+#[inline(always)]
+fn sums_at<R: Real>(terms: &[(&[R], bool)], i: usize) -> [R; L] {
+    let mut s = [R::ZERO; L];
+    for &(f, far) in terms {
+        let f = &f[i..i + L];
+        if far {
+            for l in 0..L {
+                s[l] -= f[l];
+            }
+        } else {
+            for l in 0..L {
+                s[l] += f[l];
+            }
+        }
+    }
+    s
+}
+
+/// [`sums_at`] of one particle.
+#[inline(always)]
+fn sum_at<R: Real>(terms: &[(&[R], bool)], i: usize) -> R {
+    let mut s = R::ZERO;
+    for &(f, far) in terms {
+        s = if far { s - f[i] } else { s + f[i] };
+    }
+    s
+}
+
+/// `out[i]` = [`sums_at`]'s sum at i, for every particle.
+fn fold<R: Real>(terms: &[(&[R], bool)], out: &mut [R]) {
+    let full = out.len() - out.len() % L;
+    for (c, o) in out[..full].chunks_exact_mut(L).enumerate() {
+        o.copy_from_slice(&sums_at(terms, c * L));
+    }
+    for (i, o) in out.iter_mut().enumerate().skip(full) {
+        *o = sum_at(terms, i);
+    }
+}
+
+/// For a net whose force list adds nothing: the sums of `terms` (f) and of `in_row` (the far
+/// ends' h) at each particle, as [`fold`] makes them, then its update as [`update`] makes it,
+/// v ← v + dt ((f + h) w + g) (g only where w > 0), x ← x + dt v, in one pass: the bits of the
+/// two folds into memory and the update after them, without the sums' round trip.
+fn fold_update<R: Real>(
+    terms: &[(&[R], bool)],
+    in_row: &[(&[R], bool)],
+    x: &mut [R],
+    v: &mut [R],
+    w: &[R],
+    g: R,
+    dt: R,
+) {
+    let n = x.len();
+    let (v, w) = (&mut v[..n], &w[..n]);
+    let full = n - n % L;
+    for i in (0..full).step_by(L) {
+        let (f, h) = (sums_at(terms, i), sums_at(in_row, i));
+        let (x, v, w) = (&mut x[i..i + L], &mut v[i..i + L], &w[i..i + L]);
+        for l in 0..L {
+            let gs = if w[l] > R::ZERO { g } else { R::ZERO };
+            v[l] += dt * ((f[l] + h[l]) * w[l] + gs);
+            x[l] += dt * v[l];
+        }
+    }
+    for i in full..n {
+        let (f, h) = (sum_at(terms, i), sum_at(in_row, i));
+        let gs = if w[i] > R::ZERO { g } else { R::ZERO };
+        v[i] += dt * ((f + h) * w[i] + gs);
+        x[i] += dt * v[i];
+    }
+}
+
 impl Net {
     /// [`Net::fused_symplectic_step`] for a net that [`fits`]: the same result, bit for bit.
     #[allow(clippy::too_many_arguments)]
@@ -176,8 +270,10 @@ impl Net {
                 self.alive_mask(up, &flat.valid[u][..len], &mut flat.mask[..len]);
                 &flat.mask[..len]
             };
-            // Springs s of the family's loop, stored.
+            // Springs s of the family's loop, stored (from `pad` on).
+            let pad = flat.pad;
             let [fx, fy, fz] = &mut flat.force[u];
+            let [fx, fy, fz] = [&mut fx[pad..], &mut fy[pad..], &mut fz[pad..]];
             let mut springs = |s: std::ops::Range<usize>, intact: bool| {
                 let q = s.start + o..s.end + o;
                 let args = SpringRow {
@@ -214,7 +310,7 @@ impl Net {
                     .filter(|&t| t < len)
                 {
                     for f in flat.force[u].iter_mut() {
-                        f[..len][t] = R::ZERO;
+                        f[flat.pad..][..len][t] = R::ZERO;
                     }
                 }
             }
@@ -232,8 +328,8 @@ impl Net {
         }
         // Stage 2: each particle's spring forces, in the banded sweep's order: the springs
         // from two rows below (the particle their far end), then from one row below, then the
-        // springs it is the source of. The first of them writes the sums (as 0 − f or 0 + f:
-        // the bits of a sum started at 0). `h` is all zeros here (the update zeroes it).
+        // springs it is the source of; a sum from +0, one pass over the net ([`fold`]). The
+        // in-row springs' far ends likewise into `h` (the banded sweep's `h` row).
         let mut ops = std::mem::take(&mut flat.ops);
         ops.clear();
         for dj in [2, 1] {
@@ -244,48 +340,59 @@ impl Net {
             );
         }
         ops.extend((0..ups.len()).map(|u| (u, false)));
-        for (k, &(u, far)) in ops.iter().enumerate() {
-            let o = offset(&ups[u], nx);
-            for a in 0..3 {
-                let (acc, f) = (&mut flat.acc[a][..n], &flat.force[u][a][..n - o]);
-                let (dst, rest) = if far {
-                    let (low, dst) = acc.split_at_mut(o);
-                    (dst, low)
-                } else {
-                    let (dst, high) = acc.split_at_mut(n - o);
-                    (dst, high)
-                };
-                match (k == 0, far) {
-                    (true, true) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s = R::ZERO - f),
-                    // Only a net whose families all lie in rows (none pointing up) starts here.
-                    (true, false) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s = R::ZERO + f),
-                    (false, true) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s -= f),
-                    (false, false) => dst.iter_mut().zip(f).for_each(|(s, &f)| *s += f),
-                }
-                if k == 0 {
-                    rest.fill(R::ZERO);
-                }
+        // A list that adds nothing anywhere (the ball far from the whole net, no other term):
+        // each row's call would leave its forces and its ball force (+0) as they are, so
+        // stage 3 needs no sums in memory and each axis is summed and updated in one pass.
+        let idle = R::idle(
+            terms,
+            [&x[0][..n], &x[1][..n], &x[2][..n]],
+            ball,
+            &mut flat.buf,
+        );
+        let (gravity, dt_r) = (terms.acceleration().map(R::of), R::of(dt));
+        let mut back = back;
+        let pad = flat.pad;
+        // Where each op reads particle 0's term: a source's own spring at `pad`, a far end's
+        // spring o back.
+        let start = |u: usize, far: bool| if far { pad - offset(&ups[u], nx) } else { pad };
+        // (At most 16 terms: a layout has up to six families, ops.len() ≤ 2 × 6.)
+        assert!(
+            ops.len() <= 16,
+            "more spring families than the flat sweep holds"
+        );
+        for a in 0..3 {
+            let mut terms: [(&[R], bool); 16] = [(&[], false); 16];
+            let mut in_row: [(&[R], bool); 16] = [(&[], false); 16];
+            for (t, &(u, far)) in terms.iter_mut().zip(&ops) {
+                *t = (&flat.force[u][a][start(u, far)..], far);
             }
-        }
-        for (u, up) in ups.iter().enumerate().filter(|(_, up)| up.dj == 0) {
-            let o = offset(up, nx);
-            for a in 0..3 {
-                for (s, &f) in flat.h[a][o..n].iter_mut().zip(&flat.force[u][a]) {
-                    *s -= f;
+            let mut k = 0;
+            for (u, _) in ups.iter().enumerate().filter(|(_, up)| up.dj == 0) {
+                in_row[k] = (&flat.force[u][a][start(u, true)..], true);
+                k += 1;
+            }
+            let (terms, in_row) = (&terms[..ops.len()], &in_row[..k]);
+            if idle {
+                let (xs, vs) = (&mut x[a][..n], &mut v[a][..n]);
+                fold_update(terms, in_row, xs, vs, &inv_mass[..n], gravity[a], dt_r);
+                if let Some(back) = &mut back {
+                    let (bx, bv) = back.split_at_mut(3);
+                    R::widen_into(&mut bx[a][..n], xs, false);
+                    R::widen_into(&mut bv[a][..n], vs, false);
                 }
+            } else {
+                fold(terms, &mut flat.acc[a][..n]);
+                fold(in_row, &mut flat.h[a][..n]);
             }
         }
         flat.over = over;
         flat.ops = ops;
-        // Stage 3: the list's row pass, row by row; the update, over the whole net; the rows'
-        // sums.
+        // Stage 3 (unless idle, done above): the list's row pass, row by row; the update, over
+        // the whole net. Then the rows' sums.
         let mut contacts = 0;
         let [ax, ay, az] = flat.acc.split_mut();
         let [x0, x1, x2] = x.split_mut();
         let [v0, v1, v2] = v.split_mut();
-        // A list that adds nothing anywhere (the ball far from the whole net, no other term):
-        // each row's call would leave its forces and its ball force (+0) as they are.
-        let idle = R::idle(terms, [&x0[..n], &x1[..n], &x2[..n]], ball);
         for (r, sum) in row_sums.iter_mut().enumerate() {
             let s = r * nx..(r + 1) * nx;
             let mut ball_force = [0.0; 3];
@@ -303,18 +410,20 @@ impl Net {
             }
             sum[4..].copy_from_slice(&ball_force);
         }
-        let [hx, hy, hz] = flat.h.split_mut();
-        update(
-            [&ax[..n], &ay[..n], &az[..n]],
-            [&mut hx[..n], &mut hy[..n], &mut hz[..n]],
-            [&mut x0[..n], &mut x1[..n], &mut x2[..n]],
-            [&mut v0[..n], &mut v1[..n], &mut v2[..n]],
-            &inv_mass[..n],
-            terms.acceleration().map(R::of),
-            R::of(dt),
-            back,
-            false,
-        );
+        if !idle {
+            let [hx, hy, hz] = flat.h.split_mut();
+            update(
+                [&ax[..n], &ay[..n], &az[..n]],
+                [&mut hx[..n], &mut hy[..n], &mut hz[..n]],
+                [&mut x0[..n], &mut x1[..n], &mut x2[..n]],
+                [&mut v0[..n], &mut v1[..n], &mut v2[..n]],
+                &inv_mass[..n],
+                gravity,
+                dt_r,
+                back,
+                false,
+            );
+        }
         let mut finite = true;
         for (r, sum) in row_sums.iter_mut().enumerate() {
             let s = r * nx..(r + 1) * nx;

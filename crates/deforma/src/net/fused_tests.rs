@@ -302,15 +302,32 @@ fn one_scratch_serves_nets_of_any_shape_and_size() {
     bad.2[1][7 * 20 + 19] = f64::INFINITY;
     bad.1[2][12 * 20 + 1] = f64::NEG_INFINITY;
     nets.push(bad);
+    // Every particle free, the corners too (particle 0 and the last one have a force that
+    // counts).
+    let mut free = setup_net([21, 19], ssb, DampingMode::Relative, true);
+    free.3.iter_mut().for_each(|w| *w = 10.0);
+    nets.push(free);
+    // Each net with the ball near it (the force list's row pass runs) and far from it (the
+    // flat sweep sums and updates each axis in one pass).
+    let far: Vec<Setup> = nets
+        .iter()
+        .map(|s| {
+            let mut s = s.clone();
+            s.5 = [1e9, 0.0, 0.0];
+            s
+        })
+        .collect();
+    nets.extend(far);
     let mut shared = FusedScratch::default();
     for s in &nets {
         let banded = step_bits(s, &mut FusedScratch::with_band_rows(s.0.ny));
         assert!(
             step_bits(s, &mut shared) == banded,
-            "{} x {} {:?}",
+            "{} x {} {:?}, ball at {:?}",
             s.0.nx,
             s.0.ny,
-            s.0.layout
+            s.0.layout,
+            s.5
         );
     }
 }
@@ -492,18 +509,48 @@ impl crate::term::ForceTerm for Counting {
 fn the_flat_sweep_asks_an_idle_list_nothing() {
     let (net, x, v, w, _, ball) =
         setup_net([20, 20], Layout::Structural, DampingMode::Relative, false);
-    for (idle, scratch, calls) in [
-        (true, FusedScratch::default(), 0),
-        (false, FusedScratch::default(), 20),
-        (true, FusedScratch::with_band_rows(20), 20),
-    ] {
-        let mut sc = scratch;
-        let term = Counting {
-            idle,
-            rows: Default::default(),
-        };
-        let (mut xo, mut vo) = (x.clone(), v.clone());
-        net.fused_symplectic_step(&mut xo, &mut vo, &w, &term, ball, 1e-3, &mut sc);
-        assert_eq!(term.rows.into_inner(), calls, "idle {idle}");
+    // In f32 the list is asked of the positions in f64.
+    let narrow = |s: &Vec3s| {
+        let mut o = Vec3s::<f32>::zeroed(s.len());
+        for (d, s) in o.iter_mut().zip(s.iter()) {
+            for (d, &s) in d.iter_mut().zip(s) {
+                *d = s as f32;
+            }
+        }
+        o
+    };
+    let w32: Vec<f32> = w.iter().map(|&m| m as f32).collect();
+    // (idle, banded, row calls)
+    for (idle, banded, calls) in [(true, false, 0), (false, false, 20), (true, true, 20)] {
+        for f32 in [false, true] {
+            let term = Counting {
+                idle,
+                rows: Default::default(),
+            };
+            if f32 {
+                let mut sc = if banded {
+                    FusedScratch::<f32>::with_band_rows(20)
+                } else {
+                    FusedScratch::default()
+                };
+                let (mut xo, mut vo) = (narrow(&x), narrow(&v));
+                net.fused_symplectic_step_f32(
+                    &mut xo, &mut vo, &w32, &term, ball, 1e-3, &mut sc, None,
+                );
+            } else {
+                let mut sc = if banded {
+                    FusedScratch::with_band_rows(20)
+                } else {
+                    FusedScratch::default()
+                };
+                let (mut xo, mut vo) = (x.clone(), v.clone());
+                net.fused_symplectic_step(&mut xo, &mut vo, &w, &term, ball, 1e-3, &mut sc);
+            }
+            assert_eq!(
+                term.rows.into_inner(),
+                calls,
+                "idle {idle}, banded {banded}, f32 {f32}"
+            );
+        }
     }
 }

@@ -6,13 +6,13 @@
 //! same loop, and has the same bits, in either.
 
 use super::kernel::{spring_row, Both, Put, Sink, SpringRow, Tgt};
-use super::real::Real;
+use super::real::{lane_sum, Real};
 
 /// The row loop for each sink in one precision: where the build has AVX-512F, rows with
 /// relative damping take the AVX-512 loop (in f64 only those with every spring whole, the
 /// common case); every other row the portable loop ([`spring_row`], which the compiler
 /// vectorises to the build's width).
-pub(super) trait Lanes: Real {
+pub(super) trait Lanes: Real + Eight {
     /// Forces on both ends.
     fn both(a: &SpringRow<Self>, intact: bool, axial: bool, sink: Both<Self>) -> bool;
     /// Forces on the far ends only.
@@ -32,6 +32,15 @@ pub(super) trait Lanes: Real {
     /// write-back's 48 bytes cost 96 with the read of each line before it is written, 48
     /// without (148 → 100).
     fn widen_into(dst: &mut [f64], src: &[Self], stream: bool);
+    /// A row's Σ|v|² and Σx per axis ([`super::update::row_sums`]): where the build has
+    /// AVX-512F, [`super::avx512::row_sums`]; else the portable loop. The same bits either way.
+    #[inline(always)]
+    fn row_sums(x: [&[Self]; 3], v: [&[Self]; 3]) -> [f64; 4] {
+        #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+        return super::avx512::row_sums(x, v);
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+        portable_row_sums(x, v)
+    }
 }
 
 impl Lanes for f64 {
@@ -99,12 +108,16 @@ impl Lanes for f32 {
 
 /// The AVX-512 loop's vectors and sinks (AVX-512 builds).
 #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
-use super::avx512::{F32x16, F64x8, Wide};
+use super::avx512::{Eight, F32x16, F64x8, Wide};
 /// Nothing to add without AVX-512.
 #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
 trait Wide<V> {}
 #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
 impl<T, V> Wide<V> for T {}
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+pub(super) trait Eight {}
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
+impl<T> Eight for T {}
 #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
 struct F64x8;
 #[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
@@ -158,4 +171,38 @@ fn portable<R: Real, S: Sink<R>>(a: &SpringRow<R>, intact: bool, axial: bool, si
 #[inline(always)]
 fn masked<R: Real>(a: &SpringRow<R>, axial: bool, sink: Put<R>) -> bool {
     portable(a, false, axial, sink)
+}
+
+/// [`super::update::row_sums`] in portable Rust: lane l sums the row's entries l, l + 8, ... of each axis in
+/// turn (Σ|v|² over the three axes into the same lanes), then each lane array is summed by
+/// [`lane_sum`].
+// AVX-512 builds call it from the tests only.
+#[cfg_attr(
+    all(target_arch = "x86_64", target_feature = "avx512f"),
+    allow(dead_code)
+)]
+#[inline(always)]
+pub(super) fn portable_row_sums<R: Real>(x: [&[R]; 3], v: [&[R]; 3]) -> [f64; 4] {
+    let nx = x[0].len();
+    let mut v2 = [0.0f64; 8];
+    let mut sx = [[0.0f64; 8]; 3];
+    for (a, (xs, vs)) in x.into_iter().zip(v).enumerate() {
+        let (xs, vs) = (&xs[..nx], &vs[..nx]);
+        let lanes = &mut sx[a];
+        let full = nx - nx % 8;
+        for (xs, vs) in xs[..full].chunks_exact(8).zip(vs[..full].chunks_exact(8)) {
+            for l in 0..8 {
+                let v = vs[l].wide();
+                v2[l] += v * v;
+                lanes[l] += xs[l].wide();
+            }
+        }
+        for i in full..nx {
+            let v = vs[i].wide();
+            v2[i - full] += v * v;
+            lanes[i - full] += xs[i].wide();
+        }
+    }
+    let sx = sx.map(|l| lane_sum(&l));
+    [lane_sum(&v2), sx[0], sx[1], sx[2]]
 }

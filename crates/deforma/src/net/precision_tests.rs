@@ -145,10 +145,17 @@ fn the_f32_pre_check_never_hides_a_spring_over_the_limit() {
 
 #[test]
 fn the_f32_step_is_the_f64_step_to_f32_rounding_and_the_same_bits_for_any_cut() {
-    for mode in [DampingMode::Relative, DampingMode::Axial] {
+    // The ball near the net (the force list's row pass runs) and far from it (the flat sweep
+    // sums and updates each axis in one pass).
+    let (near, far) = ([1.0, 0.5, 3.0], [1e9, 0.0, 0.0]);
+    for (mode, ball) in [
+        (DampingMode::Relative, near),
+        (DampingMode::Axial, near),
+        (DampingMode::Relative, far),
+        (DampingMode::Axial, far),
+    ] {
         let (net, x, v, w, contact) = setup(mode);
         let n = net.len();
-        let ball = [1.0, 0.5, 3.0];
         let dt = 1e-3;
         let terms = terms(&contact);
         let (mut x64, mut v64) = (x.clone(), v.clone());
@@ -196,6 +203,24 @@ fn the_f32_step_is_the_f64_step_to_f32_rounding_and_the_same_bits_for_any_cut() 
                 assert_eq!((xb, vb), (sentinel(&x), sentinel(&v)));
             }
             assert!(rep.finite);
+            // The watch's sums of the new state, taken in f64.
+            let (xw, vw) = (widen(&xs), widen(&vs));
+            let v2: f64 = (0..n)
+                .map(|p| (0..3).map(|a| vw[a][p].powi(2)).sum::<f64>())
+                .sum();
+            assert!(
+                (rep.v2 - v2).abs() <= 1e-12 * v2,
+                "{rows} rows: Σ|v|² {} against {v2}",
+                rep.v2
+            );
+            for a in 0..3 {
+                let sx: f64 = xw[a].iter().sum();
+                let scale: f64 = xw[a].iter().map(|x| x.abs()).sum();
+                assert!(
+                    (rep.sx[a] - sx).abs() <= 1e-12 * scale,
+                    "{rows} rows: Σx[{a}]"
+                );
+            }
             assert_eq!(rep.contacts, rep64.contacts);
             // Tearing is decided in f64 from the same (f32) positions: the same springs.
             assert_eq!(rep.over_limit, rep64.over_limit, "{mode:?} {rows}");

@@ -65,9 +65,10 @@ pub trait Real:
         buf: &mut RowBuf,
     ) -> usize;
 
-    /// [`ForceTerm::idle_on`] for the whole net in this type (`f64` asks the terms; `f32`,
-    /// whose rows reach the terms through an f64 copy, never skips them).
-    fn idle<T: ForceTerm>(terms: &T, x: [&[Self]; 3], ball: [f64; 3]) -> bool;
+    /// [`ForceTerm::idle_on`] for the whole net in this type: `f64` asks the terms; `f32`
+    /// asks them of the positions in f64 (in `buf`), as its rows reach the terms through an
+    /// f64 copy ([`Real::add_row`], which then adds only +0s).
+    fn idle<T: ForceTerm>(terms: &T, x: [&[Self]; 3], ball: [f64; 3], buf: &mut RowBuf) -> bool;
 }
 
 /// A row in f64 for [`Real::add_row`] in another precision (empty for f64), kept between rows.
@@ -120,7 +121,7 @@ impl Real for f64 {
         terms.add_row(&Row { p0, x, v, ball }, acc, ball_force)
     }
     #[inline(always)]
-    fn idle<T: ForceTerm>(terms: &T, x: [&[f64]; 3], ball: [f64; 3]) -> bool {
+    fn idle<T: ForceTerm>(terms: &T, x: [&[f64]; 3], ball: [f64; 3], _: &mut RowBuf) -> bool {
         terms.idle_on(x, ball)
     }
 }
@@ -197,7 +198,18 @@ impl Real for f32 {
         }
         contacts
     }
-    fn idle<T: ForceTerm>(_: &T, _: [&[f32]; 3], _: [f64; 3]) -> bool {
-        false
+    fn idle<T: ForceTerm>(terms: &T, x: [&[f32]; 3], ball: [f64; 3], buf: &mut RowBuf) -> bool {
+        for (dst, src) in buf.x.iter_mut().zip(x) {
+            dst.clear();
+            dst.extend(src.iter().map(|&s| f64::from(s)));
+        }
+        let [bx, by, bz] = &buf.x;
+        terms.idle_on([bx, by, bz], ball)
     }
+}
+
+/// Sum of eight lanes in a fixed tree order.
+#[inline(always)]
+pub(super) fn lane_sum(l: &[f64; 8]) -> f64 {
+    ((l[0] + l[1]) + (l[2] + l[3])) + ((l[4] + l[5]) + (l[6] + l[7]))
 }

@@ -4,7 +4,6 @@
 //! Generic over the sweep's float type; the sums are taken in f64 whatever it is.
 
 use super::lanes::Lanes;
-use super::real::Real;
 
 /// Where the update also writes the new state in f64 (x0, x1, x2, v0, v1, v2 of the same
 /// particles): the f32 sweep's write-back into the f64 state, from the row while it is in
@@ -86,35 +85,10 @@ pub(super) fn update<R: Lanes>(
 /// A row's Σ|v|² and Σx per axis: eight lanes from the row's start in a fixed order, so they
 /// vectorise and give the same bits whatever the thread count. They also stand for the finite
 /// check: a NaN or an infinity in the row makes them non-finite (v² ≥ 0 never cancels; so do
-/// |v| > 1e154 and an overflowing Σx, which only an exploded state reaches).
+/// |v| > 1e154 and an overflowing Σx, which only an exploded state reaches). Where the build
+/// has AVX-512F, the same sums (the same bits) with the lanes in registers
+/// ([`super::avx512::row_sums`]); else [`super::lanes::portable_row_sums`].
 #[inline(always)]
-pub(super) fn row_sums<R: Real>(x: [&[R]; 3], v: [&[R]; 3]) -> [f64; 4] {
-    let nx = x[0].len();
-    let mut v2 = [0.0f64; 8];
-    let mut sx = [[0.0f64; 8]; 3];
-    for (a, (xs, vs)) in x.into_iter().zip(v).enumerate() {
-        let (xs, vs) = (&xs[..nx], &vs[..nx]);
-        let lanes = &mut sx[a];
-        let full = nx - nx % 8;
-        for (xs, vs) in xs[..full].chunks_exact(8).zip(vs[..full].chunks_exact(8)) {
-            for l in 0..8 {
-                let v = vs[l].wide();
-                v2[l] += v * v;
-                lanes[l] += xs[l].wide();
-            }
-        }
-        for i in full..nx {
-            let v = vs[i].wide();
-            v2[i - full] += v * v;
-            lanes[i - full] += xs[i].wide();
-        }
-    }
-    let sx = sx.map(|l| lane_sum(&l));
-    [lane_sum(&v2), sx[0], sx[1], sx[2]]
-}
-
-/// Sum of eight lanes in a fixed tree order.
-#[inline(always)]
-fn lane_sum(l: &[f64; 8]) -> f64 {
-    ((l[0] + l[1]) + (l[2] + l[3])) + ((l[4] + l[5]) + (l[6] + l[7]))
+pub(super) fn row_sums<R: Lanes>(x: [&[R]; 3], v: [&[R]; 3]) -> [f64; 4] {
+    R::row_sums(x, v)
 }
