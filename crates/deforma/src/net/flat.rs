@@ -38,7 +38,7 @@ use super::kernel::{Put, SpringRow};
 use super::lanes::Lanes;
 use super::real::{Real, RowBuf};
 use super::sweep::{FusedReport, Up};
-use super::update::{row_sums as sums_of, update, WriteBack};
+use super::update::{kick, row_sums as sums_of, update, write_back, WriteBack};
 use super::{DampingMode, Net};
 use crate::term::ForceTerm;
 use crate::Vec3s;
@@ -204,7 +204,7 @@ fn fold<R: Real>(terms: &[(&[R], bool)], out: &mut [R]) {
 
 /// For a net whose force list adds nothing: the sums of `terms` (f) and of `in_row` (the far
 /// ends' h) at each particle, as [`fold`] makes them, then its update as [`update`] makes it,
-/// v ← v + dt ((f + h) w + g) (g only where w > 0), x ← x + dt v, in one pass: the bits of the
+/// v ← [`kick`], x ← x + dt v, in one pass: the bits of the
 /// two folds into memory and the update after them, without the sums' round trip.
 fn fold_update<R: Real>(
     terms: &[(&[R], bool)],
@@ -222,15 +222,13 @@ fn fold_update<R: Real>(
         let (f, h) = (sums_at(terms, i), sums_at(in_row, i));
         let (x, v, w) = (&mut x[i..i + L], &mut v[i..i + L], &w[i..i + L]);
         for l in 0..L {
-            let gs = if w[l] > R::ZERO { g } else { R::ZERO };
-            v[l] += dt * ((f[l] + h[l]) * w[l] + gs);
+            v[l] = kick(v[l], f[l], h[l], w[l], g, dt);
             x[l] += dt * v[l];
         }
     }
     for i in full..n {
         let (f, h) = (sum_at(terms, i), sum_at(in_row, i));
-        let gs = if w[i] > R::ZERO { g } else { R::ZERO };
-        v[i] += dt * ((f + h) * w[i] + gs);
+        v[i] = kick(v[i], f, h, w[i], g, dt);
         x[i] += dt * v[i];
     }
 }
@@ -375,11 +373,7 @@ impl Net {
             if idle {
                 let (xs, vs) = (&mut x[a][..n], &mut v[a][..n]);
                 fold_update(terms, in_row, xs, vs, &inv_mass[..n], gravity[a], dt_r);
-                if let Some(back) = &mut back {
-                    let (bx, bv) = back.split_at_mut(3);
-                    R::widen_into(&mut bx[a][..n], xs, false);
-                    R::widen_into(&mut bv[a][..n], vs, false);
-                }
+                write_back(&mut back, a, xs, vs, false);
             } else {
                 fold(terms, &mut flat.acc[a][..n]);
                 fold(in_row, &mut flat.h[a][..n]);

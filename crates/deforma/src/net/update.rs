@@ -4,6 +4,7 @@
 //! Generic over the sweep's float type; the sums are taken in f64 whatever it is.
 
 use super::lanes::Lanes;
+use super::real::Real;
 
 /// Where the update also writes the new state in f64 (x0, x1, x2, v0, v1, v2 of the same
 /// particles): the f32 sweep's write-back into the f64 state, from the row while it is in
@@ -67,18 +68,33 @@ pub(super) fn update<R: Lanes>(
         let (h, xs, vs) = (&mut h[..n], &mut xs[..n], &mut vs[..n]);
         // Two simple passes (in L1 by now), each of which vectorises.
         for (((v, &f), h), &w) in vs.iter_mut().zip(f).zip(h.iter_mut()).zip(w) {
-            let gs = if w > R::ZERO { g } else { R::ZERO };
-            *v += dt * ((f + *h) * w + gs);
+            *v = kick(*v, f, *h, w, g, dt);
             *h = R::ZERO;
         }
         for (x, &v) in xs.iter_mut().zip(vs.iter()) {
             *x += dt * v;
         }
-        if let Some(back) = &mut back {
-            let (bx, bv) = back.split_at_mut(3);
-            R::widen_into(&mut bx[a][..n], xs, stream);
-            R::widen_into(&mut bv[a][..n], vs, stream);
-        }
+        write_back(&mut back, a, xs, vs, stream);
+    }
+}
+
+/// One particle's new velocity in symplectic Euler: v + dt ((f + h) w + g), g only where
+/// w > 0 (a pinned particle feels no gravity). Every sweep's update takes it from here, so
+/// they agree to the bit; the position follows as x + dt v.
+#[inline(always)]
+pub(super) fn kick<R: Real>(v: R, f: R, h: R, w: R, g: R, dt: R) -> R {
+    let gs = if w > R::ZERO { g } else { R::ZERO };
+    v + dt * ((f + h) * w + gs)
+}
+
+/// Axis `a`'s new positions and velocities written into `back` in f64, if there is one
+/// ([`WriteBack`]; `stream`: see [`update`]).
+#[inline(always)]
+pub(super) fn write_back<R: Lanes>(back: &mut WriteBack, a: usize, x: &[R], v: &[R], stream: bool) {
+    if let Some(back) = back {
+        let (bx, bv) = back.split_at_mut(3);
+        R::widen_into(&mut bx[a][..x.len()], x, stream);
+        R::widen_into(&mut bv[a][..v.len()], v, stream);
     }
 }
 
